@@ -1,0 +1,15 @@
+//! Occupancy grids for antnav: cells, frames, neighbourhoods and the paper's cell numbering.
+//!
+//! Storage is row-major with row 0 at the bottom and y up, as ROS `nav_msgs/OccupancyGrid`.
+//! Top-left numberings (the paper's Eq. 1, MovingAI files, images) are converted at the IO
+//! boundary only, by the functions in [`numbering`].
+
+mod error;
+mod grid;
+pub mod neighbourhood;
+pub mod numbering;
+pub mod reach;
+
+pub use error::GridError;
+pub use grid::{CellState, GridCoord, GridOrigin, OccupancyGrid};
+pub use neighbourhood::{DiagonalRule, MOVES, Move};

@@ -1,0 +1,299 @@
+//! The planning interface: request, outcome, typed errors and the observer.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid, reach};
+
+/// Limits on a planner's work.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Budget<'a> {
+    /// Maximum nodes a search may expand (`None`: unlimited).
+    pub max_expansions: Option<u64>,
+    /// Checked between iterations/expansions; when set, the planner stops with
+    /// [`PlanError::Cancelled`].
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl Budget<'_> {
+    /// True when the caller asked to stop.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+}
+
+/// What to plan: on which grid, from where to where, under which diagonal rule.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanRequest<'a> {
+    /// The grid to plan on (already inflated, if it should be). Only free cells are traversable.
+    pub grid: &'a OccupancyGrid,
+    /// Start cell.
+    pub start: GridCoord,
+    /// Goal cell.
+    pub goal: GridCoord,
+    /// Diagonal rule for every step.
+    pub diagonal: DiagonalRule,
+    /// Work limits.
+    pub budget: Budget<'a>,
+}
+
+impl<'a> PlanRequest<'a> {
+    /// A request with the default diagonal rule (no corner cutting) and no budget.
+    pub fn new(grid: &'a OccupancyGrid, start: GridCoord, goal: GridCoord) -> Self {
+        Self {
+            grid,
+            start,
+            goal,
+            diagonal: DiagonalRule::default(),
+            budget: Budget::default(),
+        }
+    }
+
+    /// The same request under `rule`.
+    pub fn with_diagonal(mut self, rule: DiagonalRule) -> Self {
+        self.diagonal = rule;
+        self
+    }
+}
+
+/// Why a planner returned no path (Nav2's planner exceptions and OMPL's statuses show the split).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The start is outside the grid.
+    #[error("start ({}, {}) is outside the {width}x{height} map", .cell.x, .cell.y)]
+    StartOutOfBounds {
+        /// The start.
+        cell: GridCoord,
+        /// Grid columns.
+        width: usize,
+        /// Grid rows.
+        height: usize,
+    },
+    /// The goal is outside the grid.
+    #[error("goal ({}, {}) is outside the {width}x{height} map", .cell.x, .cell.y)]
+    GoalOutOfBounds {
+        /// The goal.
+        cell: GridCoord,
+        /// Grid columns.
+        width: usize,
+        /// Grid rows.
+        height: usize,
+    },
+    /// The start is on an occupied or unknown cell.
+    #[error("start ({}, {}) is on an occupied or unknown cell", .cell.x, .cell.y)]
+    StartOccupied {
+        /// The start.
+        cell: GridCoord,
+    },
+    /// The goal is on an occupied or unknown cell.
+    #[error("goal ({}, {}) is on an occupied or unknown cell", .cell.x, .cell.y)]
+    GoalOccupied {
+        /// The goal.
+        cell: GridCoord,
+    },
+    /// No path connects start and goal under the diagonal rule.
+    #[error("no path exists from ({}, {}) to ({}, {}) ({rule})", .start.x, .start.y, .goal.x, .goal.y)]
+    NoPath {
+        /// The start.
+        start: GridCoord,
+        /// The goal.
+        goal: GridCoord,
+        /// The diagonal rule searched under.
+        rule: DiagonalRule,
+    },
+    /// The budget ran out before a path was found.
+    #[error("budget exhausted after {expanded} expansions")]
+    BudgetExhausted {
+        /// Nodes expanded.
+        expanded: u64,
+    },
+    /// No ant reached the goal in any iteration.
+    #[error("no ant reached the goal in {iterations} iterations ({ants_failed} ants failed)")]
+    NoAntSucceeded {
+        /// Iterations run.
+        iterations: usize,
+        /// Ants that failed.
+        ants_failed: u64,
+    },
+    /// The caller cancelled.
+    #[error("cancelled")]
+    Cancelled,
+    /// A parameter is invalid.
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter's name as the CLI and scenario files spell it.
+        name: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+/// Statistics of one iteration of an iterative planner (an ACO colony).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct IterationStats {
+    /// Iteration number, from 1.
+    pub iteration: usize,
+    /// Shortest length of this iteration's successful ants (grid units × resolution, m).
+    pub best_length_m: Option<f64>,
+    /// Mean length of this iteration's successful ants.
+    pub mean_length_m: Option<f64>,
+    /// Longest length of this iteration's successful ants.
+    pub worst_length_m: Option<f64>,
+    /// Best length found so far, after this iteration.
+    pub best_so_far_length_m: Option<f64>,
+    /// Fraction of ants that reached the goal.
+    pub success_rate: f64,
+}
+
+/// The two convergence iterations of `paper-notes.md` (the paper does not define the term).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Convergence {
+    /// The first iteration at which the best-so-far length reaches its final value.
+    pub best_so_far_reached: Option<usize>,
+    /// The iteration from which the iteration-best length stays at the final value to the end
+    /// (`None`, printed "–", when it never settles).
+    pub iteration_best_settled: Option<usize>,
+}
+
+/// Statistics of a plan.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PlanStats {
+    /// Nodes expanded (exact searches) or ant steps taken (colonies).
+    pub nodes_expanded: u64,
+    /// Per-iteration statistics (empty for exact searches).
+    pub iterations: Vec<IterationStats>,
+    /// Convergence iterations (`None` for exact searches).
+    pub convergence: Option<Convergence>,
+    /// Ants that did not reach the goal, over all iterations.
+    pub ants_failed: u64,
+    /// Ants released, over all iterations.
+    pub ants_total: u64,
+}
+
+/// A found path and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOutcome {
+    /// Cells from start to goal inclusive.
+    pub path: Vec<GridCoord>,
+    /// Path length (Eq. 18–19), m (cell steps of 1 and √2 times the resolution).
+    pub length_m: f64,
+    /// Number of heading changes along the path.
+    pub turns: usize,
+    /// Search statistics.
+    pub stats: PlanStats,
+}
+
+/// A per-iteration view for observers (recordings, plots).
+#[derive(Debug, Clone, Copy)]
+pub struct IterationSnapshot<'a> {
+    /// This iteration's statistics.
+    pub stats: &'a IterationStats,
+    /// The iteration-best path, if any ant succeeded.
+    pub iteration_best_path: Option<&'a [GridCoord]>,
+    /// The best path so far.
+    pub best_path: Option<&'a [GridCoord]>,
+    /// Pheromone per cell (row-major, row 0 at the bottom): the largest pheromone on an edge
+    /// entering the cell.
+    pub pheromone_per_cell: Option<&'a [f64]>,
+}
+
+/// Receives planner progress; the planner knows nothing about files or loggers.
+pub trait PlanObserver {
+    /// Called after each iteration of an iterative planner.
+    fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {
+        let _ = snapshot;
+    }
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoopObserver;
+
+impl PlanObserver for NoopObserver {}
+
+/// A global planner.
+pub trait Planner: Send + Sync {
+    /// The name reports use (`astar`, `dijkstra`, `ieaco`, ...).
+    fn name(&self) -> &str;
+
+    /// Plans a path. Every random choice comes from `seed`; the same request and seed give the
+    /// same outcome.
+    fn plan(
+        &self,
+        request: &PlanRequest<'_>,
+        seed: u64,
+        observer: &mut dyn PlanObserver,
+    ) -> Result<PlanOutcome, PlanError>;
+}
+
+/// Checks bounds and occupancy of start and goal, and that the goal is reachable, before a
+/// planner spends its budget.
+pub fn validate_request(request: &PlanRequest<'_>) -> Result<(), PlanError> {
+    let g = request.grid;
+    let (width, height) = (g.width(), g.height());
+    if !g.contains_coord(request.start) {
+        return Err(PlanError::StartOutOfBounds {
+            cell: request.start,
+            width,
+            height,
+        });
+    }
+    if !g.contains_coord(request.goal) {
+        return Err(PlanError::GoalOutOfBounds {
+            cell: request.goal,
+            width,
+            height,
+        });
+    }
+    if !g.is_free(request.start) {
+        return Err(PlanError::StartOccupied {
+            cell: request.start,
+        });
+    }
+    if !g.is_free(request.goal) {
+        return Err(PlanError::GoalOccupied { cell: request.goal });
+    }
+    if !reach::is_reachable(g, request.start, request.goal, request.diagonal) {
+        return Err(PlanError::NoPath {
+            start: request.start,
+            goal: request.goal,
+            rule: request.diagonal,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use antnav_grid::CellState::{Free as F, Occupied as O};
+
+    #[test]
+    fn validation_names_each_failure() {
+        let g = OccupancyGrid::from_rows_top_first(3, 1, 1.0, vec![F, O, F]).unwrap();
+        let at = |s: (usize, usize), t: (usize, usize)| {
+            validate_request(&PlanRequest::new(
+                &g,
+                GridCoord::new(s.0, s.1),
+                GridCoord::new(t.0, t.1),
+            ))
+        };
+        assert!(matches!(
+            at((5, 0), (0, 0)),
+            Err(PlanError::StartOutOfBounds { .. })
+        ));
+        assert!(matches!(
+            at((0, 0), (0, 3)),
+            Err(PlanError::GoalOutOfBounds { .. })
+        ));
+        assert!(matches!(
+            at((1, 0), (0, 0)),
+            Err(PlanError::StartOccupied { .. })
+        ));
+        assert!(matches!(
+            at((0, 0), (1, 0)),
+            Err(PlanError::GoalOccupied { .. })
+        ));
+        assert!(matches!(at((0, 0), (2, 0)), Err(PlanError::NoPath { .. })));
+        assert!(at((0, 0), (0, 0)).is_ok());
+    }
+}
