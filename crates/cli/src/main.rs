@@ -1,0 +1,43 @@
+//! The `antnav` binary: thin glue that parses flags, calls a library, prints and exits.
+//!
+//! Exit codes: 0 success, 1 no path (or a check that did not match), 2 bad input.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod drive;
+
+/// antnav: IEACO global planning, tracking and simulation for mobile robots.
+#[derive(Debug, Parser)]
+#[command(name = "antnav", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Drive the simulated robot with a constant command and print the trajectory and energy.
+    Drive(drive::DriveArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+        }
+    };
+    let result = match &cli.command {
+        Command::Drive(args) => drive::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
