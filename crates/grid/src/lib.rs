@@ -6,6 +6,7 @@
 
 mod error;
 mod grid;
+pub mod io;
 pub mod neighbourhood;
 pub mod numbering;
 pub mod reach;

@@ -117,14 +117,15 @@ impl OccupancyGrid {
         c: GridCoord,
         rule: DiagonalRule,
     ) -> impl Iterator<Item = (GridCoord, f64)> + '_ {
-        MOVES.iter().filter_map(move |&m| {
-            self.can_step(c, m, rule).then(|| {
+        MOVES
+            .iter()
+            .filter(move |&&m| self.can_step(c, m, rule))
+            .map(move |&m| {
                 (
                     GridCoord::new((c.x as i64 + m.dx) as usize, (c.y as i64 + m.dy) as usize),
                     m.length_cells,
                 )
             })
-        })
     }
 
     /// Number of free cells among the 8 neighbours of `c` (ignoring the diagonal rule), as used
