@@ -8,6 +8,7 @@
 //! line; none panics.
 
 mod error;
+pub mod matrix;
 pub mod movingai;
 
 pub use error::MapError;
