@@ -41,6 +41,12 @@ pub enum GridError {
         /// Rows.
         height: usize,
     },
+    /// An inflation radius must be zero or positive (infinity allowed), not NaN.
+    #[error("inflation radius {radius_m} m is not a non-negative number")]
+    BadRadius {
+        /// The rejected radius.
+        radius_m: f64,
+    },
     /// A coordinate outside the grid.
     #[error("cell ({x}, {y}) is outside the {width}x{height} grid")]
     OutOfBounds {

@@ -4,13 +4,16 @@
 //! Top-left numberings (the paper's Eq. 1, MovingAI files, images) are converted at the IO
 //! boundary only, by the functions in [`numbering`].
 
+pub mod distance;
 mod error;
 mod grid;
+pub mod inflate;
 pub mod io;
 pub mod neighbourhood;
 pub mod numbering;
 pub mod reach;
 
+pub use distance::{DistanceField, distance_transform};
 pub use error::GridError;
 pub use grid::{CellState, GridCoord, GridOrigin, OccupancyGrid};
 pub use neighbourhood::{DiagonalRule, MOVES, Move};
