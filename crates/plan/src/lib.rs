@@ -10,3 +10,9 @@ pub use request::{
     Budget, Convergence, IterationSnapshot, IterationStats, NoopObserver, PlanError, PlanObserver,
     PlanOutcome, PlanRequest, PlanStats, Planner, validate_request,
 };
+
+pub mod metrics;
+pub mod registry;
+pub mod search;
+
+pub use search::{AStar, Dijkstra};

@@ -1,0 +1,501 @@
+//! The paper's path metrics: length (Eq. 18–19), turns, heading change, safety S (Eq. 20–23),
+//! analytic energy E (Eq. 24–28) and the weighted objective R (Eq. 31).
+//!
+//! Paths are grid cells from start to goal; lengths are in m (cell steps times the grid
+//! resolution), so on the paper's unit grids (resolution 1) they are the paper's numbers.
+//! How each garbled equation is read is in `shared/docs/paper-notes.md`; the choices made here
+//! are stated on each item.
+
+use antnav_grid::{GridCoord, OccupancyGrid};
+use serde::Serialize;
+
+use crate::PlanError;
+
+/// Path length (Eq. 18–19), m: the sum of the Euclidean distances between consecutive points,
+/// times `resolution_m`. Straight and diagonal grid steps (1 and √2 cells) are counted and
+/// multiplied at the end, so the sum carries no accumulated rounding however long the path;
+/// any other step (a smoothed or any-angle path) adds its Euclidean length.
+pub fn path_length_m(path: &[GridCoord], resolution_m: f64) -> f64 {
+    let (mut straight, mut diagonal, mut other_cells) = (0u64, 0u64, 0.0f64);
+    for pair in path.windows(2) {
+        let dx = pair[0].x.abs_diff(pair[1].x);
+        let dy = pair[0].y.abs_diff(pair[1].y);
+        match (dx, dy) {
+            (0, 0) => {}
+            (1, 0) | (0, 1) => straight += 1,
+            (1, 1) => diagonal += 1,
+            _ => other_cells += (dx as f64).hypot(dy as f64),
+        }
+    }
+    (straight as f64 + diagonal as f64 * std::f64::consts::SQRT_2 + other_cells) * resolution_m
+}
+
+/// The moves of a path as `(dx, dy)` in cells, skipping repeated points.
+fn moves(path: &[GridCoord]) -> impl Iterator<Item = (i64, i64)> + '_ {
+    path.windows(2)
+        .map(|p| (p[1].x as i64 - p[0].x as i64, p[1].y as i64 - p[0].y as i64))
+        .filter(|&m| m != (0, 0))
+}
+
+/// Number of turns, `N_turn` of Eq. 24: the number of heading changes between consecutive
+/// moves (a move that keeps the previous direction is not a turn; a reversal is). Repeated
+/// points are skipped. Computed on integers, so it is exact.
+pub fn count_turns(path: &[GridCoord]) -> usize {
+    let mut turns = 0;
+    let mut previous: Option<(i64, i64)> = None;
+    for m in moves(path) {
+        if let Some(p) = previous {
+            let cross = p.0 * m.1 - p.1 * m.0;
+            let dot = p.0 * m.0 + p.1 * m.1;
+            if cross != 0 || dot <= 0 {
+                turns += 1;
+            }
+        }
+        previous = Some(m);
+    }
+    turns
+}
+
+/// The heading φ of each move (Eq. 26–27), rad, `atan2(dy, dx)` in the grid frame (x right,
+/// y up), in (−π, π].
+pub fn headings_rad(path: &[GridCoord]) -> Vec<f64> {
+    moves(path)
+        .map(|(dx, dy)| (dy as f64).atan2(dx as f64))
+        .collect()
+}
+
+/// `angle` wrapped to (−π, π].
+pub fn wrap_angle_rad(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut a = angle % TAU;
+    if a > PI {
+        a -= TAU;
+    } else if a <= -PI {
+        a += TAU;
+    }
+    a
+}
+
+/// The heading changes `φ_{i+1} − φ_i` between consecutive moves (Eq. 24, 26–27), rad, each
+/// wrapped to (−π, π] (positive: counter-clockwise).
+pub fn heading_changes_rad(path: &[GridCoord]) -> Vec<f64> {
+    headings_rad(path)
+        .windows(2)
+        .map(|h| wrap_angle_rad(h[1] - h[0]))
+        .collect()
+}
+
+/// The total absolute heading change `Σ |φ_{i+1} − φ_i|` (Eq. 24), rad; also the rotation
+/// angle θ of `t_θ = θ / ω` (Eq. 28).
+pub fn total_heading_change_rad(path: &[GridCoord]) -> f64 {
+    heading_changes_rad(path).iter().map(|d| d.abs()).sum()
+}
+
+/// Parameters of the safety index (Eq. 20–23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SafetyParams {
+    /// `R_s`, m: a path point is dangerous (Eq. 20) when its clearance `D_min` is below this.
+    /// Default 0.5, Table 5's `R_s` (for unit grids); for metric maps use
+    /// [`SafetyParams::for_robot`].
+    pub safety_radius_m: f64,
+    /// `ϖ` of Eq. 22: a small constant so that a path with no dangerous point does not divide
+    /// by zero. Default 1e-6.
+    pub varpi: f64,
+}
+
+impl Default for SafetyParams {
+    fn default() -> Self {
+        Self {
+            safety_radius_m: 0.5,
+            varpi: 1e-6,
+        }
+    }
+}
+
+impl SafetyParams {
+    /// The metric-world default of `paper-notes.md`: `R_s` = robot radius + one cell.
+    pub fn for_robot(robot_radius_m: f64, resolution_m: f64) -> Self {
+        Self {
+            safety_radius_m: robot_radius_m + resolution_m,
+            ..Self::default()
+        }
+    }
+
+    /// Checks that `R_s` is finite and non-negative and `ϖ` finite and positive.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if !(self.safety_radius_m.is_finite() && self.safety_radius_m >= 0.0) {
+            return Err(PlanError::InvalidParameter {
+                name: "safety_radius_m",
+                reason: format!(
+                    "{} is not a finite non-negative length",
+                    self.safety_radius_m
+                ),
+            });
+        }
+        if !(self.varpi.is_finite() && self.varpi > 0.0) {
+            return Err(PlanError::InvalidParameter {
+                name: "varpi",
+                reason: format!("{} is not a finite positive number", self.varpi),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The safety index of a path and its parts (Eq. 20–23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Safety {
+    /// `S = Σ D_min(p_i) / (D_path + ϖ)` (Eq. 22); higher is safer.
+    pub safety: f64,
+    /// `D_path` (Eq. 21): the number of dangerous points (Eq. 20).
+    pub dangerous_points: usize,
+    /// `Σ D_min(p_i)` over all points, m, after clamping.
+    pub clearance_sum_m: f64,
+}
+
+/// The safety index (Eq. 20–23) from the clearance `D_min(p_i)` (Eq. 23, m) of every path
+/// point, start and goal included.
+///
+/// An infinite clearance (a map with no obstacle at all) is clamped to `clamp_m`
+/// ([`PathMetrics::evaluate`] passes the map's diagonal, which no clearance on a map with an
+/// obstacle can exceed), so S stays finite and still grows with clearance. A path with no
+/// dangerous point has `D_path = 0` and `S = Σ D_min / ϖ`: very large, as the paper intends.
+pub fn safety_index(
+    clearances_m: impl IntoIterator<Item = f64>,
+    params: &SafetyParams,
+    clamp_m: f64,
+) -> Result<Safety, PlanError> {
+    params.validate()?;
+    let (mut sum_m, mut dangerous) = (0.0, 0usize);
+    for d in clearances_m {
+        let d = if d.is_nan() { 0.0 } else { d.min(clamp_m) };
+        if d < params.safety_radius_m {
+            dangerous += 1;
+        }
+        sum_m += d;
+    }
+    Ok(Safety {
+        safety: sum_m / (dangerous as f64 + params.varpi),
+        dangerous_points: dangerous,
+        clearance_sum_m: sum_m,
+    })
+}
+
+/// XL430-W250-T standby current, A (ROBOTIS e-manual, via `robot-facts.md`).
+pub const XL430_STANDBY_CURRENT_A: f64 = 0.052;
+/// XL430 current per N·m of output torque at 11.1 V, A/(N·m): 1.25 A at the 1.4 N·m stall
+/// torque (`robot-facts.md`, the torque–current line).
+pub const XL430_CURRENT_PER_TORQUE_A_PER_NM: f64 = 1.25 / 1.4;
+/// XL430 no-load speed at 11.1 V, rad/s (57 rpm; `robot-facts.md`).
+pub const XL430_NO_LOAD_SPEED_RAD_PER_S: f64 = 5.97;
+/// XL430 stall torque at 11.1 V, N·m (`robot-facts.md`).
+pub const XL430_STALL_TORQUE_NM: f64 = 1.4;
+/// TurtleBot3 Burger wheel radius, m (URDF; `robot-facts.md`).
+pub const BURGER_WHEEL_RADIUS_M: f64 = 0.033;
+/// TurtleBot3 Burger total mass, kg (sum of the URDF links; `robot-facts.md`).
+pub const BURGER_MASS_KG: f64 = 1.0017;
+/// Assumed torque each wheel motor delivers while cruising or turning in place, N·m. An
+/// estimate, not a measured fact: about 0.76 N of rolling resistance and sliding-caster drag on
+/// the 1 kg robot, split over two 0.033 m wheels. The simulator measures the real figure.
+pub const BURGER_CRUISE_WHEEL_TORQUE_NM: f64 = 0.0125;
+
+/// Robot constants of the analytic energy model (Eq. 24–28).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RobotEnergyConstants {
+    /// `U` of Eq. 25, V.
+    pub voltage_v: f64,
+    /// `I` of Eq. 25: supply current while translating, A.
+    pub translate_current_a: f64,
+    /// `v` of `t_L = L / v`, m/s.
+    pub speed_m_per_s: f64,
+    /// `P` of Eq. 28: electrical power while rotating in place, W.
+    pub rotate_power_w: f64,
+    /// `ω` of `t_θ = θ / ω`, rad/s.
+    pub rotate_speed_rad_per_s: f64,
+    /// `μ1` of Eq. 24, J per rad of heading change.
+    pub mu1_j_per_rad: f64,
+    /// `μ2` of Eq. 24, J per turn.
+    pub mu2_j_per_turn: f64,
+}
+
+impl Default for RobotEnergyConstants {
+    /// TurtleBot3 Burger with two XL430-W250-T at 11.1 V, from `robot-facts.md`:
+    /// - `U` = 11.1 V: the LiPo's nominal voltage and the XL430's recommended supply.
+    /// - `I` = 2 × (0.052 A standby + 1.25/1.4 A/(N·m) × [`BURGER_CRUISE_WHEEL_TORQUE_NM`])
+    ///   ≈ 0.1263 A: both motors on the XL430 torque–current line at the assumed cruise torque.
+    /// - `v` = 5.97 rad/s × (1 − 0.0125/1.4) × 0.033 m ≈ 0.1953 m/s: the XL430's torque–speed
+    ///   line at 11.1 V at that torque, times the wheel radius (below the 0.22 m/s catalogue
+    ///   figure, as `robot-facts.md` warns).
+    /// - `P` = 11.1 V × the same current ≈ 1.402 W: turning in place, each wheel works against
+    ///   about the same drag (an assumption of the same kind).
+    /// - `ω` = 1.8 rad/s: Nav2 Regulated Pure Pursuit's `rotate_to_heading_angular_vel`.
+    /// - `μ1` = 0 J/rad: the paper gives no value, and `E_θ = P θ / ω` already charges every
+    ///   radian turned; a non-zero `μ1` would count rotation twice.
+    /// - `μ2` = ½ m v² ≈ 0.0191 J per turn with m = 1.0017 kg: the kinetic energy lost stopping
+    ///   to turn in place (no regenerative braking).
+    fn default() -> Self {
+        let current_a = 2.0
+            * (XL430_STANDBY_CURRENT_A
+                + XL430_CURRENT_PER_TORQUE_A_PER_NM * BURGER_CRUISE_WHEEL_TORQUE_NM);
+        let wheel_speed_rad_per_s = XL430_NO_LOAD_SPEED_RAD_PER_S
+            * (1.0 - BURGER_CRUISE_WHEEL_TORQUE_NM / XL430_STALL_TORQUE_NM);
+        let speed_m_per_s = wheel_speed_rad_per_s * BURGER_WHEEL_RADIUS_M;
+        Self {
+            voltage_v: 11.1,
+            translate_current_a: current_a,
+            speed_m_per_s,
+            rotate_power_w: 11.1 * current_a,
+            rotate_speed_rad_per_s: 1.8,
+            mu1_j_per_rad: 0.0,
+            mu2_j_per_turn: 0.5 * BURGER_MASS_KG * speed_m_per_s * speed_m_per_s,
+        }
+    }
+}
+
+impl RobotEnergyConstants {
+    /// Checks that every constant is finite and non-negative and both speeds positive.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let non_negative = [
+            ("voltage_v", self.voltage_v),
+            ("translate_current_a", self.translate_current_a),
+            ("rotate_power_w", self.rotate_power_w),
+            ("mu1_j_per_rad", self.mu1_j_per_rad),
+            ("mu2_j_per_turn", self.mu2_j_per_turn),
+        ];
+        for (name, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(PlanError::InvalidParameter {
+                    name,
+                    reason: format!("{value} is not a finite non-negative number"),
+                });
+            }
+        }
+        for (name, value) in [
+            ("speed_m_per_s", self.speed_m_per_s),
+            ("rotate_speed_rad_per_s", self.rotate_speed_rad_per_s),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(PlanError::InvalidParameter {
+                    name,
+                    reason: format!("{value} is not a finite positive speed"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The analytic energy of a path (Eq. 24–28) and its parts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnergyBreakdown {
+    /// `E_L = U I t_L` (Eq. 25), J.
+    pub e_translate_j: f64,
+    /// `μ1 Σ |φ_{i+1} − φ_i|` (Eq. 24), J.
+    pub e_heading_term: f64,
+    /// `μ2 N_turn` (Eq. 24), J.
+    pub e_turn_count_term: f64,
+    /// `E_θ = P t_θ` (Eq. 28), J.
+    pub e_rotate_j: f64,
+    /// `E` (Eq. 24), J: the sum of the four terms.
+    pub total: f64,
+    /// `t_L = L / v`, s.
+    pub t_translate_s: f64,
+    /// `t_θ = θ / ω`, s, with θ the total absolute heading change.
+    pub t_rotate_s: f64,
+}
+
+/// The analytic energy (Eq. 24–28) of a path of length `length_m` whose headings change by
+/// `heading_change_rad` in total (absolute) over `turns` turns.
+pub fn energy(
+    length_m: f64,
+    heading_change_rad: f64,
+    turns: usize,
+    constants: &RobotEnergyConstants,
+) -> Result<EnergyBreakdown, PlanError> {
+    constants.validate()?;
+    let t_translate_s = length_m / constants.speed_m_per_s;
+    let t_rotate_s = heading_change_rad / constants.rotate_speed_rad_per_s;
+    let e_translate_j = constants.voltage_v * constants.translate_current_a * t_translate_s;
+    let e_heading_term = constants.mu1_j_per_rad * heading_change_rad;
+    let e_turn_count_term = constants.mu2_j_per_turn * turns as f64;
+    let e_rotate_j = constants.rotate_power_w * t_rotate_s;
+    Ok(EnergyBreakdown {
+        e_translate_j,
+        e_heading_term,
+        e_turn_count_term,
+        e_rotate_j,
+        total: e_translate_j + e_heading_term + e_turn_count_term + e_rotate_j,
+        t_translate_s,
+        t_rotate_s,
+    })
+}
+
+/// Weights of the objective R (Eq. 31). All must be finite and non-negative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ObjectiveWeights {
+    /// `h_L`, per m of path length.
+    pub h_length: f64,
+    /// `h_S`, on `1/S`.
+    pub h_safety: f64,
+    /// `h_E`, per J.
+    pub h_energy: f64,
+    /// `h_T`, per s of the time term.
+    pub h_time: f64,
+}
+
+impl Default for ObjectiveWeights {
+    /// Table 5's `K_L = 0.7`, `K_S = 0.1`, `K_E = 0.2` read as `h_L`, `h_S`, `h_E`; the paper
+    /// prints no time weight, so `h_T = 0`.
+    fn default() -> Self {
+        Self {
+            h_length: 0.7,
+            h_safety: 0.1,
+            h_energy: 0.2,
+            h_time: 0.0,
+        }
+    }
+}
+
+impl ObjectiveWeights {
+    /// Weights that make R the path length (`h_L = 1`, the others 0).
+    pub fn length_only() -> Self {
+        Self {
+            h_length: 1.0,
+            h_safety: 0.0,
+            h_energy: 0.0,
+            h_time: 0.0,
+        }
+    }
+
+    /// Checks that every weight is finite and non-negative; the error names the weight.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        for (name, value) in [
+            ("h_length", self.h_length),
+            ("h_safety", self.h_safety),
+            ("h_energy", self.h_energy),
+            ("h_time", self.h_time),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(PlanError::InvalidParameter {
+                    name,
+                    reason: format!("weight {value} is not a finite non-negative number"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The objective `R = h_L L + h_S (1/S) + h_E E + h_T T` (Eq. 31), to be minimised (Eq. 32).
+/// A zero weight drops its term entirely (so `h_S = 0` with `S = 0` gives no NaN).
+pub fn objective(
+    weights: &ObjectiveWeights,
+    length_m: f64,
+    safety: f64,
+    energy_j: f64,
+    time_s: f64,
+) -> Result<f64, PlanError> {
+    weights.validate()?;
+    if !(time_s.is_finite() && time_s >= 0.0) {
+        return Err(PlanError::InvalidParameter {
+            name: "time_term_s",
+            reason: format!("{time_s} is not a finite non-negative time"),
+        });
+    }
+    let term = |h: f64, x: f64| if h == 0.0 { 0.0 } else { h * x };
+    Ok(term(weights.h_length, length_m)
+        + term(weights.h_safety, 1.0 / safety)
+        + term(weights.h_energy, energy_j)
+        + term(weights.h_time, time_s))
+}
+
+/// Everything [`PathMetrics::evaluate`] needs besides the path, grid and distance field.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct MetricsConfig {
+    /// Safety index parameters (Eq. 20–23).
+    pub safety: SafetyParams,
+    /// Robot constants of the energy model (Eq. 24–28).
+    pub energy: RobotEnergyConstants,
+    /// Weights of R (Eq. 31).
+    pub weights: ObjectiveWeights,
+    /// `T` of Eq. 29–31, s: the caller's measured planning time (plus travel time when the
+    /// path was driven). Algorithm crates read no clock, so the caller passes it; default 0.
+    pub time_term_s: f64,
+}
+
+/// The metrics of one path (Eq. 18–31).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PathMetrics {
+    /// Path length L (Eq. 18–19), m.
+    pub length_m: f64,
+    /// Number of turns `N_turn`.
+    pub turns: usize,
+    /// Total absolute heading change `Σ |Δφ|`, rad.
+    pub heading_change_rad: f64,
+    /// Safety index S (Eq. 22).
+    pub safety: f64,
+    /// `D_path` (Eq. 21): points closer to an obstacle than `R_s`.
+    pub dangerous_points: usize,
+    /// The energy E and its terms (Eq. 24–28).
+    pub energy: EnergyBreakdown,
+    /// The objective R (Eq. 31).
+    pub objective: f64,
+}
+
+impl PathMetrics {
+    /// Evaluates `path` on `grid` with the clearance `D_min` (m) of each point given by
+    /// `clearance_m` (normally the distance transform of `grid`); an infinite clearance (no
+    /// obstacle) is clamped to the map's diagonal, `hypot(width, height) × resolution`.
+    pub fn evaluate_with_clearance(
+        path: &[GridCoord],
+        grid: &OccupancyGrid,
+        clearance_m: impl Fn(GridCoord) -> f64,
+        config: &MetricsConfig,
+    ) -> Result<Self, PlanError> {
+        if path.is_empty() {
+            return Err(PlanError::InvalidParameter {
+                name: "path",
+                reason: "an empty path has no metrics".to_string(),
+            });
+        }
+        if let Some(c) = path.iter().find(|c| !grid.contains_coord(**c)) {
+            return Err(PlanError::InvalidParameter {
+                name: "path",
+                reason: format!(
+                    "point ({}, {}) is outside the {}x{} map",
+                    c.x,
+                    c.y,
+                    grid.width(),
+                    grid.height()
+                ),
+            });
+        }
+        let resolution_m = grid.resolution_m();
+        let length_m = path_length_m(path, resolution_m);
+        let turns = count_turns(path);
+        let heading_change_rad = total_heading_change_rad(path);
+        let diagonal_m = (grid.width() as f64).hypot(grid.height() as f64) * resolution_m;
+        let safety = safety_index(
+            path.iter().map(|&c| clearance_m(c)),
+            &config.safety,
+            diagonal_m,
+        )?;
+        let energy = energy(length_m, heading_change_rad, turns, &config.energy)?;
+        let objective = objective(
+            &config.weights,
+            length_m,
+            safety.safety,
+            energy.total,
+            config.time_term_s,
+        )?;
+        Ok(Self {
+            length_m,
+            turns,
+            heading_change_rad,
+            safety: safety.safety,
+            dangerous_points: safety.dangerous_points,
+            energy,
+            objective,
+        })
+    }
+}

@@ -1,0 +1,107 @@
+//! Planners by name, as the command line and scenario files spell them.
+//!
+//! [`make_planner`] is one `match` on the name; a new planner or preset is one more arm there
+//! and one more entry in [`PLANNER_NAMES`].
+
+use crate::search::{AStar, Dijkstra};
+use crate::{PlanError, Planner};
+
+/// Every name [`make_planner`] accepts, in the order reports list them.
+const PLANNER_NAMES: &[&str] = &["astar", "dijkstra"];
+
+/// The names [`make_planner`] accepts.
+pub fn planner_names() -> Vec<&'static str> {
+    PLANNER_NAMES.to_vec()
+}
+
+/// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
+///
+/// An unknown name is `InvalidParameter { name: "planner", .. }` listing the known names. The
+/// exact searches (`astar`, `dijkstra`) have no parameters and reject any override.
+pub fn make_planner(
+    name: &str,
+    overrides: &[(String, String)],
+) -> Result<Box<dyn Planner>, PlanError> {
+    match name {
+        "astar" => {
+            reject_overrides(name, overrides)?;
+            Ok(Box::new(AStar::new()))
+        }
+        "dijkstra" => {
+            reject_overrides(name, overrides)?;
+            Ok(Box::new(Dijkstra::new()))
+        }
+        other => Err(PlanError::InvalidParameter {
+            name: "planner",
+            reason: format!(
+                "unknown planner `{other}` (known: {})",
+                PLANNER_NAMES.join(", ")
+            ),
+        }),
+    }
+}
+
+/// Fails when a planner without parameters is given any override.
+fn reject_overrides(planner: &str, overrides: &[(String, String)]) -> Result<(), PlanError> {
+    match overrides.first() {
+        None => Ok(()),
+        Some((key, value)) => Err(PlanError::InvalidParameter {
+            name: "override",
+            reason: format!(
+                "planner `{planner}` has no parameters, but `{key}={value}` was given{}",
+                if overrides.len() > 1 {
+                    format!(" (and {} more)", overrides.len() - 1)
+                } else {
+                    String::new()
+                }
+            ),
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_name_makes_a_planner_of_that_name() {
+        for name in planner_names() {
+            let planner = make_planner(name, &[]).unwrap();
+            assert_eq!(planner.name(), name);
+        }
+    }
+
+    #[test]
+    fn unknown_names_list_the_known_ones() {
+        let Err(PlanError::InvalidParameter { name, reason }) = make_planner("a-star", &[]) else {
+            panic!("an unknown planner must be rejected");
+        };
+        assert_eq!(name, "planner");
+        assert!(reason.contains("a-star"), "{reason}");
+        for known in planner_names() {
+            assert!(reason.contains(known), "{reason}");
+        }
+    }
+
+    #[test]
+    fn exact_planners_reject_overrides() {
+        let overrides = vec![
+            ("alpha".to_string(), "1".to_string()),
+            ("beta".to_string(), "7".to_string()),
+        ];
+        for name in ["astar", "dijkstra"] {
+            let Err(PlanError::InvalidParameter {
+                name: param,
+                reason,
+            }) = make_planner(name, &overrides)
+            else {
+                panic!("{name} must reject overrides");
+            };
+            assert_eq!(param, "override");
+            assert!(
+                reason.contains("alpha=1") && reason.contains("1 more"),
+                "{reason}"
+            );
+        }
+    }
+}
