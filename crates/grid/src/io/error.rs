@@ -115,7 +115,6 @@ impl<'a> Src<'a> {
         }
     }
 
-    #[allow(dead_code)] // until the PGM reader lands
     pub(crate) fn binary(self, offset: usize, message: impl Into<String>) -> MapError {
         MapError::Binary {
             file: self.name.to_owned(),
@@ -142,7 +141,6 @@ pub(crate) fn read_text(path: &std::path::Path) -> Result<String, MapError> {
 }
 
 /// Reads a whole binary file, naming it in the error.
-#[allow(dead_code)] // until the PGM reader lands
 pub(crate) fn read_bytes(path: &std::path::Path) -> Result<Vec<u8>, MapError> {
     std::fs::read(path).map_err(|error| MapError::Io {
         file: path.display().to_string(),

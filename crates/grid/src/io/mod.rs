@@ -10,6 +10,7 @@
 mod error;
 pub mod matrix;
 pub mod movingai;
+pub mod ros;
 
 pub use error::MapError;
-pub(crate) use error::{Src, last_line, numbered_lines, read_text, shown};
+pub(crate) use error::{Src, last_line, numbered_lines, read_bytes, read_text, shown};
