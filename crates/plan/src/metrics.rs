@@ -6,7 +6,7 @@
 //! How each garbled equation is read is in `shared/docs/paper-notes.md`; the choices made here
 //! are stated on each item.
 
-use antnav_grid::{GridCoord, OccupancyGrid};
+use antnav_grid::{DistanceField, GridCoord, OccupancyGrid};
 use serde::Serialize;
 
 use crate::PlanError;
@@ -443,6 +443,32 @@ pub struct PathMetrics {
 }
 
 impl PathMetrics {
+    /// Evaluates `path` on `grid`: the clearance `D_min` (Eq. 23) of each point is read from
+    /// `distance`, the distance transform of `grid` (cell centre to the nearest non-free cell
+    /// centre, m). An infinite clearance (a map without obstacles) is clamped to the map's
+    /// diagonal, `hypot(width, height) × resolution`, which no clearance on a map with an
+    /// obstacle can exceed.
+    pub fn evaluate(
+        path: &[GridCoord],
+        grid: &OccupancyGrid,
+        distance: &DistanceField,
+        config: &MetricsConfig,
+    ) -> Result<Self, PlanError> {
+        if distance.width() != grid.width() || distance.height() != grid.height() {
+            return Err(PlanError::InvalidParameter {
+                name: "distance",
+                reason: format!(
+                    "the distance field is {}x{} but the map is {}x{}",
+                    distance.width(),
+                    distance.height(),
+                    grid.width(),
+                    grid.height()
+                ),
+            });
+        }
+        Self::evaluate_with_clearance(path, grid, |c| distance.distance_m(c), config)
+    }
+
     /// Evaluates `path` on `grid` with the clearance `D_min` (m) of each point given by
     /// `clearance_m` (normally the distance transform of `grid`); an infinite clearance (no
     /// obstacle) is clamped to the map's diagonal, `hypot(width, height) × resolution`.

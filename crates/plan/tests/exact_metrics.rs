@@ -2,7 +2,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
 
-use antnav_grid::{CellState, GridCoord, OccupancyGrid};
+use antnav_grid::{CellState, GridCoord, OccupancyGrid, distance_transform};
 use antnav_plan::PlanError;
 use antnav_plan::metrics::{
     MetricsConfig, ObjectiveWeights, PathMetrics, RobotEnergyConstants, SafetyParams, count_turns,
@@ -296,6 +296,61 @@ fn evaluate_ties_the_metrics_together() {
     let m = PathMetrics::evaluate_with_clearance(&path, &open, |_| f64::INFINITY, &config).unwrap();
     assert_eq!(m.dangerous_points, 0);
     assert!(close(m.safety, 5.0 * 34f64.sqrt() / 1e-6));
+}
+
+#[test]
+fn evaluate_reads_clearances_from_the_distance_transform() {
+    // The same hand computation as above, with D_min from the grid's distance transform.
+    let (g, path, config) = bottom_row_case();
+    let field = distance_transform(&g);
+    let m = PathMetrics::evaluate(&path, &g, &field, &config).unwrap();
+    assert_eq!(m.dangerous_points, 1);
+    assert!(close(m.safety, 12.128978075513885));
+    assert!(close(m.energy.total, 40.0));
+    // At 0.05 m cells every clearance and length scales by 0.05; S = Σ D_min / (D_path + ϖ)
+    // with R_s scaled too keeps D_path = 1.
+    let mut fine = OccupancyGrid::new(5, 3, 0.05).unwrap();
+    fine.set(c(2, 2), CellState::Occupied).unwrap();
+    let scaled = MetricsConfig {
+        safety: SafetyParams {
+            safety_radius_m: 2.1 * 0.05,
+            varpi: 1e-6,
+        },
+        ..config
+    };
+    let m = PathMetrics::evaluate(&path, &fine, &distance_transform(&fine), &scaled).unwrap();
+    assert_eq!(m.dangerous_points, 1);
+    assert!(close(m.safety, 0.05 * 12.12899020449196 / (1.0 + 1e-6)));
+    assert!(close(m.length_m, 0.2));
+    // A distance field of another map is rejected.
+    let other = distance_transform(&OccupancyGrid::new(4, 3, 1.0).unwrap());
+    assert!(matches!(
+        PathMetrics::evaluate(&path, &g, &other, &config),
+        Err(PlanError::InvalidParameter {
+            name: "distance",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn metrics_serialise_with_their_field_names() {
+    let (g, path, config) = bottom_row_case();
+    let m = PathMetrics::evaluate(&path, &g, &distance_transform(&g), &config).unwrap();
+    let json = serde_json::to_value(m).unwrap();
+    for key in [
+        "length_m",
+        "turns",
+        "heading_change_rad",
+        "safety",
+        "dangerous_points",
+        "energy",
+        "objective",
+    ] {
+        assert!(json.get(key).is_some(), "{key} missing from {json}");
+    }
+    assert_eq!(json["energy"]["e_translate_j"], 40.0);
+    assert_eq!(json["turns"], 0);
 }
 
 #[test]
