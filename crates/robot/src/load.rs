@@ -1,0 +1,33 @@
+//! File loading: a URDF and its motor sidecar (`<stem>.motors.toml` next to it).
+
+use std::path::{Path, PathBuf};
+
+use crate::{DiffDriveModel, MotorConstants, RobotError};
+
+/// The motor sidecar that belongs to a URDF: `robots/x.urdf` → `robots/x.motors.toml`.
+pub fn motor_sidecar_path(urdf_path: &Path) -> PathBuf {
+    let stem = urdf_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    urdf_path.with_file_name(format!("{stem}.motors.toml"))
+}
+
+/// Reads a motor sidecar file.
+pub fn load_motor_constants(path: &Path) -> Result<MotorConstants, RobotError> {
+    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    MotorConstants::from_toml_str(&text, &path.display().to_string())
+}
+
+/// Reads a URDF file and its motor sidecar ([`motor_sidecar_path`]) into a model.
+pub fn load_urdf_file(urdf_path: &Path) -> Result<DiffDriveModel, RobotError> {
+    let text = std::fs::read_to_string(urdf_path).map_err(|source| RobotError::Io {
+        path: urdf_path.to_owned(),
+        source,
+    })?;
+    let motor = load_motor_constants(&motor_sidecar_path(urdf_path))?;
+    DiffDriveModel::from_urdf_str(&text, &urdf_path.display().to_string(), motor)
+}
