@@ -11,8 +11,10 @@ pub use request::{
     PlanOutcome, PlanRequest, PlanStats, Planner, validate_request,
 };
 
+pub mod aco;
 pub mod metrics;
 pub mod registry;
 pub mod search;
+pub mod summary;
 
 pub use search::{AStar, Dijkstra};

@@ -202,13 +202,23 @@ pub trait PlanObserver {
     fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {
         let _ = snapshot;
     }
+
+    /// Whether snapshots should carry the pheromone field (building it costs a pass over the
+    /// map per iteration). Default: true.
+    fn wants_pheromone(&self) -> bool {
+        true
+    }
 }
 
 /// An observer that ignores everything.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoopObserver;
 
-impl PlanObserver for NoopObserver {}
+impl PlanObserver for NoopObserver {
+    fn wants_pheromone(&self) -> bool {
+        false
+    }
+}
 
 /// A global planner.
 pub trait Planner: Send + Sync {

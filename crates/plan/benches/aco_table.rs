@@ -1,0 +1,168 @@
+//! The full ACO table: every preset × map × diagonal rule, 10 seeds each (release mode).
+//!
+//! `cargo bench -p antnav-plan --bench aco_table [-- FILTER...]` prints, for each unit-grid map
+//! of `worlds/` (start and goal from the header) and each 20×20 map of
+//! `../shared/bench-data/aco-maps` (cell 1 → 400), the Dijkstra optimum under both diagonal rules
+//! and one [`RunSummary`] row per preset. FILTER words keep only maps or presets whose name
+//! contains one of them. `ACO_TABLE_SEEDS` sets the number of seeds (default 10, seeds 0..n).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use antnav_grid::io::matrix::read_matrix;
+use antnav_grid::numbering::coord_from_paper_number;
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+use antnav_plan::aco::{AcoPlanner, PRESET_NAMES};
+use antnav_plan::summary::RunSummary;
+use antnav_plan::{Dijkstra, NoopObserver, PlanRequest, Planner};
+
+struct MapCase {
+    name: String,
+    grid: OccupancyGrid,
+    start: GridCoord,
+    goal: GridCoord,
+}
+
+fn header_number(text: &str, key: &str) -> Option<u64> {
+    text.lines()
+        .filter_map(|l| l.strip_prefix('#'))
+        .find_map(|l| l.trim().strip_prefix(key)?.trim().parse().ok())
+}
+
+fn load(path: &Path, default_cells: (u64, u64)) -> Option<MapCase> {
+    let grid = read_matrix(path).ok()?;
+    let text = std::fs::read_to_string(path).ok()?;
+    let s = header_number(&text, "start-cell:").unwrap_or(default_cells.0);
+    let g = header_number(&text, "goal-cell:").unwrap_or(default_cells.1);
+    let (w, h) = (grid.width(), grid.height());
+    Some(MapCase {
+        name: path.file_name()?.to_string_lossy().into_owned(),
+        start: coord_from_paper_number(w, h, s).ok()?,
+        goal: coord_from_paper_number(w, h, g).ok()?,
+        grid,
+    })
+}
+
+fn maps() -> Vec<MapCase> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut out = Vec::new();
+    let mut ours: Vec<PathBuf> = std::fs::read_dir(root.join("worlds"))
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    ours.retain(|p| {
+        p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("sim"))
+    });
+    ours.sort();
+    out.extend(ours.iter().filter_map(|p| load(p, (1, 400))));
+    let shared = root.join("../shared/bench-data/aco-maps");
+    let mut theirs: Vec<PathBuf> = std::fs::read_dir(&shared)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    theirs.retain(|p| p.to_string_lossy().ends_with(".01.txt"));
+    theirs.sort();
+    if theirs.is_empty() {
+        println!("note: {} not found; shared maps skipped", shared.display());
+    }
+    out.extend(theirs.iter().filter_map(|p| load(p, (1, 400))));
+    out
+}
+
+/// The map as text, top row first: `#` obstacle, `*` path, `.` free.
+fn draw(grid: &OccupancyGrid, path: &[GridCoord]) -> String {
+    let mut out = String::new();
+    for y in (0..grid.height()).rev() {
+        out.push_str("  ");
+        for x in 0..grid.width() {
+            let c = GridCoord::new(x, y);
+            out.push(if path.contains(&c) {
+                '*'
+            } else if grid.is_free(c) {
+                '.'
+            } else {
+                '#'
+            });
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn main() {
+    let filters: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let keep = |name: &str| filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()));
+    let seeds: u64 = std::env::var("ACO_TABLE_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10);
+    let presets: Vec<&str> = PRESET_NAMES.iter().copied().filter(|p| keep(p)).collect();
+    let presets = if presets.is_empty() {
+        PRESET_NAMES.to_vec()
+    } else {
+        presets
+    };
+    let overrides: Vec<(String, String)> = std::env::var("ACO_TABLE_SET")
+        .unwrap_or_default()
+        .split(',')
+        .filter_map(|kv| {
+            kv.split_once('=')
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+        })
+        .collect();
+    for case in maps() {
+        if !filters.is_empty() && !keep(&case.name) && presets.len() == PRESET_NAMES.len() {
+            continue;
+        }
+        for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
+            let request = PlanRequest::new(&case.grid, case.start, case.goal).with_diagonal(rule);
+            let optimum = Dijkstra::new()
+                .plan(&request, 0, &mut NoopObserver)
+                .map(|o| o.length_m)
+                .ok();
+            println!(
+                "\n{} ({}x{}, {:?} -> {:?}), {rule}, Dijkstra optimum {}",
+                case.name,
+                case.grid.width(),
+                case.grid.height(),
+                case.start,
+                case.goal,
+                optimum.map_or("none".into(), |o| format!("{o:.3}"))
+            );
+            println!("{}", RunSummary::header());
+            for preset in &presets {
+                let planner = match AcoPlanner::preset(preset, &overrides) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        println!("{preset}: {e}");
+                        continue;
+                    }
+                };
+                let results: Vec<_> = (0..seeds)
+                    .map(|seed| {
+                        let t = Instant::now();
+                        let r = planner.plan(&request, seed, &mut NoopObserver);
+                        (r, t.elapsed().as_secs_f64())
+                    })
+                    .collect();
+                println!(
+                    "{}",
+                    RunSummary::from_outcomes(preset, &results, optimum).row()
+                );
+                if std::env::var_os("ACO_TABLE_SHOW").is_some()
+                    && let Some((Ok(o), _)) = results.first()
+                {
+                    println!(
+                        "  seed 0: {:.3}, {} turns, {:.1} steps per ant",
+                        o.length_m,
+                        o.turns,
+                        o.stats.nodes_expanded as f64 / o.stats.ants_total.max(1) as f64
+                    );
+                    print!("{}", draw(&case.grid, &o.path));
+                }
+            }
+        }
+    }
+}

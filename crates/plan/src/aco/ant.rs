@@ -1,0 +1,495 @@
+//! One ant's walk: transition weights (Eq. 2, 3, 8, 12), the roulette and ε-greedy moves, the
+//! tabu list, backtracking out of dead ends and the step cap.
+//!
+//! **Walk.** The ant starts at S with S on its tabu list. At each cell it looks at the allowed
+//! moves (diagonal rule) to cells not on its tabu list. If T is among them it steps onto T:
+//! the limit of Eq. 3 (`1/d_jT`) and Eq. 12 (`d_jT = 0`) at j = T, which the classic code
+//! writes as a large constant. Otherwise it picks a move by Eq. 8 (argmax with probability
+//! `1 − ε0`, else the roulette of Eq. 2), or by the roulette alone. With no move left the cell
+//! is a dead end: the ant steps back to the previous cell of its path and the dead cell stays on
+//! its tabu list, so it is never entered again by this ant. Every move and every step back
+//! counts towards the step cap; an ant that reaches the cap, or backs out of S, fails. A path
+//! built this way never repeats a cell.
+//!
+//! **Randomness.** Each ant draws from its own stream (see `engine`), one 32-bit word for ε and
+//! one for the roulette, so its walk does not depend on other ants or on threads.
+
+use rand::Rng;
+use rand::rngs::ChaCha8Rng;
+
+use super::config::{BaseHeuristic, DeltaRule, TurnAngle};
+use super::pheromone::PheromoneField;
+use super::schedule::delta2_at;
+use super::topology::{Topology, is_diagonal, turn_class};
+
+/// The heuristic of this plan (Eq. 3 or Eq. 12–13).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum EtaModel {
+    /// Eq. 3 as printed: `1/d_ij`.
+    InverseStep,
+    /// Eq. 3 as the classic code: `1/d_jT`.
+    InverseGoal,
+    /// Eq. 12: `1 / (δ1 d_ij + δ2 d_jT + w θ_j)`.
+    MultiObjective {
+        /// θ reading.
+        turn: TurnAngle,
+        /// δ rule.
+        delta: DeltaRule,
+        /// Fixed δ1 (δ rule `fixed`).
+        delta1: f64,
+        /// Fixed δ2 (δ rule `fixed`).
+        delta2: f64,
+        /// Coefficient of θ.
+        angle_weight: f64,
+    },
+}
+
+impl EtaModel {
+    /// The model for a base heuristic.
+    pub fn base(h: BaseHeuristic) -> Self {
+        match h {
+            BaseHeuristic::InverseStep => EtaModel::InverseStep,
+            BaseHeuristic::InverseGoalDistance => EtaModel::InverseGoal,
+        }
+    }
+
+    /// Number of heuristic variants per target cell: which of (diagonal step, turn class) the
+    /// heuristic depends on.
+    fn variants(&self) -> usize {
+        match self {
+            EtaModel::InverseGoal => 1,
+            EtaModel::InverseStep => 2,
+            EtaModel::MultiObjective {
+                turn: TurnAngle::StartTarget,
+                ..
+            } => 2,
+            EtaModel::MultiObjective {
+                turn: TurnAngle::HeadingChange,
+                ..
+            } => 10,
+        }
+    }
+
+    /// The variant index of a move in `dir` after a move in `previous`.
+    #[inline]
+    fn variant(&self, dir: usize, previous: Option<usize>) -> usize {
+        match self {
+            EtaModel::InverseGoal => 0,
+            EtaModel::InverseStep
+            | EtaModel::MultiObjective {
+                turn: TurnAngle::StartTarget,
+                ..
+            } => dir & 1,
+            EtaModel::MultiObjective {
+                turn: TurnAngle::HeadingChange,
+                ..
+            } => (dir & 1) + 2 * previous.map_or(0, |p| turn_class(p, dir)),
+        }
+    }
+}
+
+/// Everything an ant needs to weigh its moves in iteration k.
+#[derive(Debug)]
+pub(crate) struct Transition<'a> {
+    topo: &'a Topology,
+    field: &'a PheromoneField,
+    /// α(k).
+    alpha: f64,
+    /// β(k).
+    beta: f64,
+    eta: EtaModel,
+    variants: usize,
+    /// ε0(k) as a threshold on a 32-bit draw, when the ε-greedy rule is on.
+    epsilon0_u32: Option<u64>,
+    k: f64,
+    big_k: f64,
+    tables: Option<Tables>,
+    /// Step cap of one ant.
+    pub max_steps: u64,
+}
+
+/// Per-iteration weight tables (`table` mode): `τ^α` per edge and `η^β` per (cell, variant).
+#[derive(Debug)]
+struct Tables {
+    tau_alpha: Vec<f64>,
+    eta_beta: Vec<f64>,
+}
+
+/// The result of one walk.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AntWalk {
+    /// The path's cells from S to T (empty when the ant failed).
+    pub cells: Vec<u32>,
+    /// Straight moves of the path.
+    pub straight: u32,
+    /// Diagonal moves of the path.
+    pub diagonal: u32,
+    /// Moves and steps back taken.
+    pub steps: u64,
+}
+
+impl AntWalk {
+    /// True when the ant reached T.
+    pub fn succeeded(&self) -> bool {
+        !self.cells.is_empty()
+    }
+
+    /// Path length in cells (Eq. 18–19), counted on integers and multiplied once.
+    pub fn length_cells(&self) -> f64 {
+        self.straight as f64 + self.diagonal as f64 * std::f64::consts::SQRT_2
+    }
+}
+
+/// Reusable buffers of one walk; reused across ants and iterations so a step allocates nothing.
+#[derive(Debug, Clone)]
+pub(crate) struct AntScratch {
+    mark: Vec<u32>,
+    token: u32,
+    path: Vec<u32>,
+    dirs: Vec<u8>,
+}
+
+impl AntScratch {
+    /// Buffers for a map of `cells` cells.
+    pub fn new(cells: usize) -> Self {
+        Self {
+            mark: vec![0; cells],
+            token: 0,
+            path: Vec::new(),
+            dirs: Vec::new(),
+        }
+    }
+
+    fn begin(&mut self) -> u32 {
+        if self.token == u32::MAX {
+            self.mark.iter_mut().for_each(|m| *m = 0);
+            self.token = 0;
+        }
+        self.token += 1;
+        self.path.clear();
+        self.dirs.clear();
+        self.token
+    }
+}
+
+impl<'a> Transition<'a> {
+    /// The weights of iteration `k` of `big_k`, with `epsilon0` for the ε-greedy rule.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        topo: &'a Topology,
+        field: &'a PheromoneField,
+        alpha: f64,
+        beta: f64,
+        eta: EtaModel,
+        epsilon0: Option<f64>,
+        k: f64,
+        big_k: f64,
+        max_steps: u64,
+        build_tables: bool,
+    ) -> Self {
+        let mut t = Self {
+            topo,
+            field,
+            alpha,
+            beta,
+            eta,
+            variants: eta.variants(),
+            epsilon0_u32: epsilon0.map(|e| (e * 4_294_967_296.0) as u64),
+            k,
+            big_k,
+            tables: None,
+            max_steps,
+        };
+        if build_tables {
+            t.tables = Some(t.build_tables());
+        }
+        t
+    }
+
+    fn build_tables(&self) -> Tables {
+        let topo = self.topo;
+        let mut tau_alpha = vec![0.0; topo.cells * 8];
+        let mut eta_beta = vec![0.0; topo.cells * self.variants];
+        for i in 0..topo.cells {
+            let mask = topo.allowed[i];
+            if mask == 0 {
+                continue;
+            }
+            for d in 0..8 {
+                if mask & (1 << d) != 0 {
+                    tau_alpha[i * 8 + d] = self.tau_alpha(i * 8 + d);
+                }
+            }
+            for v in 0..self.variants {
+                eta_beta[i * self.variants + v] = self.eta_beta(i, v & 1 == 1, v >> 1);
+            }
+        }
+        Tables {
+            tau_alpha,
+            eta_beta,
+        }
+    }
+
+    /// `τ^α` of edge `e`.
+    #[inline]
+    fn tau_alpha(&self, e: usize) -> f64 {
+        (self.alpha * self.field.ln_tau(e)).exp()
+    }
+
+    /// `η^β` of a move onto `j` (diagonal or not, after a turn of `class`·π/4).
+    #[inline]
+    fn eta_beta(&self, j: usize, diagonal: bool, class: usize) -> f64 {
+        (self.beta * self.ln_eta(j, diagonal, class)).exp()
+    }
+
+    /// `ln η` (Eq. 3 or Eq. 12–13) of a move onto `j`. Never called with j = T.
+    #[inline]
+    fn ln_eta(&self, j: usize, diagonal: bool, class: usize) -> f64 {
+        let step = if diagonal {
+            std::f64::consts::SQRT_2
+        } else {
+            1.0
+        };
+        let d_jt = self.topo.d_goal[j];
+        match self.eta {
+            EtaModel::InverseStep => -step.ln(),
+            EtaModel::InverseGoal => -d_jt.ln(),
+            EtaModel::MultiObjective {
+                turn,
+                delta,
+                delta1,
+                delta2,
+                angle_weight,
+            } => {
+                let (d1, d2) = match delta {
+                    DeltaRule::Adaptive => {
+                        let d2 = delta2_at(self.k, self.big_k, self.topo.d_st, d_jt);
+                        (1.0 - d2, d2)
+                    }
+                    DeltaRule::Fixed => (delta1, delta2),
+                };
+                let theta = match turn {
+                    TurnAngle::StartTarget => self.topo.theta_sjt[j],
+                    TurnAngle::HeadingChange => class as f64 * std::f64::consts::FRAC_PI_4,
+                };
+                -(d1 * step + d2 * d_jt + angle_weight * theta).ln()
+            }
+        }
+    }
+
+    /// The weight `τ^α η^β` of the move `cell → j` in `dir` after a move in `previous`.
+    #[inline]
+    fn weight(&self, cell: usize, dir: usize, j: usize, previous: Option<usize>) -> f64 {
+        let v = self.eta.variant(dir, previous);
+        match &self.tables {
+            Some(t) => t.tau_alpha[cell * 8 + dir] * t.eta_beta[j * self.variants + v],
+            None => self.tau_alpha(cell * 8 + dir) * self.eta_beta(j, is_diagonal(dir), v >> 1),
+        }
+    }
+
+    /// One ant's walk from S (see the module docs).
+    pub fn walk(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch) -> AntWalk {
+        let topo = self.topo;
+        let token = s.begin();
+        let goal = topo.goal;
+        let mut cur = topo.start;
+        s.mark[cur as usize] = token;
+        s.path.push(cur);
+        let mut steps = 0u64;
+        let failed = |steps| AntWalk {
+            cells: Vec::new(),
+            straight: 0,
+            diagonal: 0,
+            steps,
+        };
+        while cur != goal {
+            if steps >= self.max_steps {
+                return failed(steps);
+            }
+            let ci = cur as usize;
+            let mask = topo.allowed[ci];
+            let previous = s.dirs.last().map(|&d| d as usize);
+            let mut cand_dir = [0u8; 8];
+            let mut cand_w = [0.0f64; 8];
+            let mut n = 0usize;
+            let mut total = 0.0;
+            let mut to_goal = None;
+            for d in 0..8 {
+                if mask & (1 << d) == 0 {
+                    continue;
+                }
+                let j = topo.step(cur, d);
+                if j == goal {
+                    to_goal = Some(d);
+                    break;
+                }
+                if s.mark[j as usize] == token {
+                    continue;
+                }
+                let w = self.weight(ci, d, j as usize, previous);
+                cand_dir[n] = d as u8;
+                cand_w[n] = w;
+                total += w;
+                n += 1;
+            }
+            steps += 1;
+            let dir = if let Some(d) = to_goal {
+                d
+            } else if n == 0 {
+                // Dead end: step back; the dead cell stays on the tabu list.
+                s.path.pop();
+                s.dirs.pop();
+                match s.path.last() {
+                    Some(&p) => {
+                        cur = p;
+                        continue;
+                    }
+                    None => return failed(steps),
+                }
+            } else {
+                let greedy = match self.epsilon0_u32 {
+                    Some(threshold) => u64::from(rng.next_u32()) >= threshold,
+                    None => false,
+                };
+                let pick = if greedy {
+                    argmax(&cand_w[..n])
+                } else {
+                    roulette(&cand_w[..n], total, rng.next_u32())
+                };
+                cand_dir[pick] as usize
+            };
+            cur = topo.step(cur, dir);
+            s.mark[cur as usize] = token;
+            s.path.push(cur);
+            s.dirs.push(dir as u8);
+        }
+        let diagonal = s.dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
+        AntWalk {
+            cells: s.path.clone(),
+            straight: s.dirs.len() as u32 - diagonal,
+            diagonal,
+            steps,
+        }
+    }
+}
+
+/// The index of the largest weight; ties go to the first (the order of `MOVES`).
+#[inline]
+fn argmax(w: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, &x) in w.iter().enumerate().skip(1) {
+        if x > w[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The roulette of Eq. 2: index i with probability `w_i / Σ w`, from a uniform 32-bit draw.
+/// When every weight has underflowed to 0 (or the sum is not finite), the choice is uniform.
+#[inline]
+fn roulette(w: &[f64], total: f64, draw: u32) -> usize {
+    let u = f64::from(draw) * (1.0 / 4_294_967_296.0);
+    if !(total > 0.0 && total.is_finite()) {
+        return ((u * w.len() as f64) as usize).min(w.len() - 1);
+    }
+    let target = u * total;
+    let mut acc = 0.0;
+    for (i, &x) in w.iter().enumerate() {
+        acc += x;
+        if target < acc {
+            return i;
+        }
+    }
+    // Rounding left `target` at the very end: the last candidate with a positive weight.
+    w.iter().rposition(|&x| x > 0.0).unwrap_or(w.len() - 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use antnav_grid::CellState::{Free as F, Occupied as O};
+    use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+    use rand::SeedableRng;
+
+    #[test]
+    fn roulette_and_argmax_pick_by_weight() {
+        let w = [1.0, 3.0, 0.0, 4.0];
+        assert_eq!(argmax(&w), 3);
+        assert_eq!(argmax(&[2.0, 2.0]), 0);
+        let at = |u: f64| roulette(&w, 8.0, (u * 4_294_967_296.0) as u32);
+        assert_eq!(at(0.0), 0);
+        assert_eq!(at(0.124), 0);
+        assert_eq!(at(0.126), 1);
+        assert_eq!(at(0.49), 1);
+        assert_eq!(at(0.51), 3);
+        assert_eq!(at(0.999_999), 3);
+        // Underflowed weights: uniform.
+        assert_eq!(roulette(&[0.0, 0.0], 0.0, u32::MAX), 1);
+    }
+
+    /// ```text
+    /// S . . #
+    /// . # . #
+    /// . # . .
+    /// . # # T
+    /// ```
+    /// A pocket to the left: an ant that goes down first must back out.
+    #[test]
+    fn ants_back_out_of_dead_ends_and_never_repeat_a_cell() {
+        #[rustfmt::skip]
+        let rows = vec![
+            F, F, F, O,
+            F, O, F, O,
+            F, O, F, F,
+            F, O, O, F,
+        ];
+        let g = OccupancyGrid::from_rows_top_first(4, 4, 1.0, rows).unwrap();
+        let (s, t) = (GridCoord::new(0, 3), GridCoord::new(3, 0));
+        let topo = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            0.0,
+            EtaModel::InverseGoal,
+            None,
+            1.0,
+            10.0,
+            1000,
+            true,
+        );
+        let mut scratch = AntScratch::new(topo.cells);
+        for seed in 0..50 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let walk = tr.walk(&mut rng, &mut scratch);
+            assert!(walk.succeeded(), "seed {seed}");
+            let mut seen = walk.cells.clone();
+            seen.sort_unstable();
+            seen.dedup();
+            assert_eq!(seen.len(), walk.cells.len());
+            assert_eq!(walk.cells.first(), Some(&topo.start));
+            assert_eq!(walk.cells.last(), Some(&topo.goal));
+            // Only one way round: S, right, right, down, down, right, down.
+            assert_eq!(walk.straight, 6, "seed {seed}");
+            assert!(walk.steps as usize >= walk.cells.len() - 1);
+        }
+        // With a cap of 3 steps no ant can arrive.
+        let capped = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            0.0,
+            EtaModel::InverseGoal,
+            None,
+            1.0,
+            10.0,
+            3,
+            false,
+        );
+        let walk = capped.walk(&mut ChaCha8Rng::seed_from_u64(1), &mut scratch);
+        assert!(!walk.succeeded());
+        assert_eq!(walk.steps, 3);
+    }
+}

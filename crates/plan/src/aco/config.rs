@@ -1,0 +1,631 @@
+//! The colony's parameters, the six strategy switches of Sec. 4.1–4.6 and the named presets.
+//!
+//! Every field carries the equation it feeds and the paper's value. Parameters are overridden
+//! by name with [`AcoConfig::set`] / [`AcoConfig::with_overrides`]; the names are those of the
+//! command line and the scenario files (kebab-case, listed in [`AcoConfig::PARAMETER_NAMES`]).
+
+use crate::PlanError;
+use crate::metrics::MetricsConfig;
+
+/// The baseline heuristic of Eq. 3, used when the multi-objective heuristic (Sec. 4.4) is off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BaseHeuristic {
+    /// `inverse-step`: `η_ij = 1/d_ij`, Eq. 3 as printed (1 or 1/√2 on a grid, so it barely
+    /// steers).
+    InverseStep,
+    /// `inverse-goal-distance`: `η_ij = 1/d_jT`, the heuristic of the classic grid-ACO code the
+    /// field uses (and our reading of the paper's ACO baseline row). The default, used by
+    /// every preset that has Eq. 3.
+    #[default]
+    InverseGoalDistance,
+}
+
+/// What θ of Eq. 12 measures (a reading choice; see `paper-notes.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TurnAngle {
+    /// `s-j-t`: the turning angle of the broken line S → j → T at the candidate j,
+    /// `π − ∠SjT` (0 on the straight start–target segment). The paper's `angle_SiT` evaluated
+    /// at the candidate so that it can steer. The default.
+    #[default]
+    StartTarget,
+    /// `heading-change`: the heading change between the ant's previous move and the move
+    /// i → j (0, π/4, …, π): a turn penalty.
+    HeadingChange,
+}
+
+/// How δ1 and δ2 of Eq. 12 are set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DeltaRule {
+    /// `adaptive`: δ2 from Eq. 13 per iteration and candidate, δ1 = 1 − δ2. The default.
+    #[default]
+    Adaptive,
+    /// `fixed`: the configured `delta1` and `delta2` (Table 5: 0.1 and 0.9).
+    Fixed,
+}
+
+/// Which ants deposit pheromone (Eq. 4–5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DepositRule {
+    /// `all`: every ant that reached T, as Eq. 4–5 and Algorithm 1 ("update global pheromone
+    /// on all effective paths"). The default.
+    #[default]
+    All,
+    /// `iteration-best`: only the iteration's best ant (the update of Stützle & Hoos' MMAS,
+    /// which the paper names but does not spell out).
+    IterationBest,
+    /// `best-so-far`: only the best path so far.
+    BestSoFar,
+}
+
+/// How the transition weights `τ^α η^β` are evaluated. A performance choice only: both modes
+/// compute the same expression and give bit-identical results.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WeightCache {
+    /// `auto`: `table` on maps of at most [`WeightCache::TABLE_MAX_CELLS`] cells, else
+    /// `on-demand`. The default.
+    #[default]
+    Auto,
+    /// `table`: every edge's weight once per iteration (fast on small maps).
+    Table,
+    /// `on-demand`: weights of the candidates at each step (fast on large maps, where ants
+    /// see a small part of the map).
+    OnDemand,
+}
+
+impl WeightCache {
+    /// The largest map (cells) on which `auto` builds tables.
+    pub const TABLE_MAX_CELLS: usize = 128 * 128;
+}
+
+/// Parameters of one colony. `Default` is the `ieaco` preset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AcoConfig {
+    /// `ants`: M, ants released per iteration (Eq. 2–5). Paper: 50 (Tables 3, 5, 8, 10).
+    pub ants: usize,
+    /// `iterations`: K, the number of iterations. Paper: 100.
+    pub iterations: usize,
+    /// `alpha`: α, the pheromone exponent (Eq. 2, 8; base of Eq. 10). Paper: 1.
+    pub alpha: f64,
+    /// `beta`: β, the heuristic exponent (Eq. 2, 8; base of Eq. 11). Paper: 7.
+    pub beta: f64,
+    /// `rho`: ρ, evaporation (Eq. 4; base of Eq. 14), in (0, 1). Table 3 prints 1, which Eq. 4
+    /// excludes; the classic code's 0.3 (Table 10) is used.
+    pub rho: f64,
+    /// `q`: Q, pheromone intensity (Eq. 5; base of Eq. 15). Paper: 1 (Tables 3, 10).
+    pub q: f64,
+    /// `tau-initial`: τ_initial, the initial pheromone (uniform, or the factor of Eq. 6).
+    /// Not printed in the paper; 1.
+    pub tau_initial: f64,
+    /// `heuristic`: Eq. 3's heuristic when the multi-objective heuristic is off.
+    pub heuristic: BaseHeuristic,
+
+    /// `nonuniform-pheromone`: Sec. 4.1, initial pheromone by Eq. 6–7 (edge i → j starts at
+    /// the value of node j).
+    pub nonuniform_pheromone: bool,
+
+    /// `epsilon-greedy`: Sec. 4.2, the ε-greedy transition of Eq. 8 with ε0 from Eq. 9.
+    pub epsilon_greedy: bool,
+    /// `epsilon-peak`: the constant 0.27 of Eq. 9 (ε0 at its peak).
+    pub epsilon_peak: f64,
+    /// `epsilon-centre`: where Eq. 9 peaks, as a fraction of K (the 0.5 of `k − 0.5K`).
+    pub epsilon_centre: f64,
+
+    /// `adaptive-exponents`: Sec. 4.3, α(k) and β(k) of Eq. 10–11.
+    pub adaptive_exponents: bool,
+    /// `alpha-offset`: the 11/10 of Eq. 10, `α(k) = α (offset − e^(−k/K))`; at least 1 so that
+    /// α(k) ≥ 0.
+    pub alpha_offset: f64,
+
+    /// `multi-objective-heuristic`: Sec. 4.4, Eq. 12–13:
+    /// `η_ij = 1 / (δ1 d_ij + δ2 d_jT + angle-weight · θ_j)`.
+    pub multi_objective_heuristic: bool,
+    /// `turn-angle`: the reading of θ_j in Eq. 12.
+    pub turn_angle: TurnAngle,
+    /// `delta-rule`: Eq. 13 (adaptive) or fixed δ1, δ2.
+    pub delta_rule: DeltaRule,
+    /// `delta1`: δ1 under the fixed rule. Table 5: 0.1. δ1 + δ2 = 1.
+    pub delta1: f64,
+    /// `delta2`: δ2 under the fixed rule. Table 5: 0.9.
+    pub delta2: f64,
+    /// `angle-weight`: the coefficient of θ_j in Eq. 12 (radians). The paper adds the angle
+    /// unweighted: 1.
+    pub angle_weight: f64,
+
+    /// `dynamic-update`: Sec. 4.5, ρ(k) and Q(k) of Eq. 14–15.
+    pub dynamic_update: bool,
+    /// `dynamic-until`: the 0.8 of Eq. 14–15 (fraction of K after which ρ and Q are the base
+    /// values again).
+    pub dynamic_until: f64,
+    /// `mmas`: Sec. 4.5, MMAS bounds of Eq. 16–17 after every update.
+    pub mmas: bool,
+    /// `deposit`: which ants deposit (Eq. 4–5: all).
+    pub deposit: DepositRule,
+
+    /// `objective-ranking`: Sec. 4.6, rank ants by the objective R of Eq. 31 (metrics of the
+    /// `metrics` module: length, safety, analytic energy; the time term is 0 inside the colony,
+    /// which reads no clock) and deposit `Q/R` instead of `Q/L`.
+    pub objective_ranking: bool,
+    /// The weights and constants of R (`h-length`, `h-safety`, `h-energy`, `safety-radius`).
+    /// Default: Table 5's `K_L = 0.7`, `K_S = 0.1`, `K_E = 0.2`, `R_s = 0.5`.
+    pub objective: MetricsConfig,
+
+    /// `max-steps`: the step cap of one ant (moves plus backtracks); an ant that reaches it
+    /// fails. `None` (`auto`) is twice the number of free cells, which an ant that backtracks
+    /// out of dead ends never needs: with it, every ant reaches a reachable goal.
+    pub max_steps: Option<usize>,
+    /// `weight-cache`: how transition weights are evaluated (performance only).
+    pub weight_cache: WeightCache,
+}
+
+impl Default for AcoConfig {
+    fn default() -> Self {
+        Self::ieaco()
+    }
+}
+
+/// The presets' names, in the order reports list them.
+pub const PRESET_NAMES: &[&str] = &[
+    "aco", "aco-1", "aco-2", "aco-3", "aco-4", "ieaco", "ieaco-r",
+];
+
+impl AcoConfig {
+    /// Every parameter name [`AcoConfig::set`] accepts.
+    pub const PARAMETER_NAMES: &'static [&'static str] = &[
+        "ants",
+        "iterations",
+        "alpha",
+        "beta",
+        "rho",
+        "q",
+        "tau-initial",
+        "heuristic",
+        "nonuniform-pheromone",
+        "epsilon-greedy",
+        "epsilon-peak",
+        "epsilon-centre",
+        "adaptive-exponents",
+        "alpha-offset",
+        "multi-objective-heuristic",
+        "turn-angle",
+        "delta-rule",
+        "delta1",
+        "delta2",
+        "angle-weight",
+        "dynamic-update",
+        "dynamic-until",
+        "mmas",
+        "deposit",
+        "objective-ranking",
+        "h-length",
+        "h-safety",
+        "h-energy",
+        "safety-radius",
+        "max-steps",
+        "weight-cache",
+    ];
+
+    /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
+    /// parameters with ρ = 0.3 and the `inverse-goal-distance` heuristic.
+    pub fn aco() -> Self {
+        Self {
+            ants: 50,
+            iterations: 100,
+            alpha: 1.0,
+            beta: 7.0,
+            rho: 0.3,
+            q: 1.0,
+            tau_initial: 1.0,
+            heuristic: BaseHeuristic::InverseGoalDistance,
+            nonuniform_pheromone: false,
+            epsilon_greedy: false,
+            epsilon_peak: 0.27,
+            epsilon_centre: 0.5,
+            adaptive_exponents: false,
+            alpha_offset: 1.1,
+            multi_objective_heuristic: false,
+            turn_angle: TurnAngle::StartTarget,
+            delta_rule: DeltaRule::Adaptive,
+            delta1: 0.1,
+            delta2: 0.9,
+            angle_weight: 1.0,
+            dynamic_update: false,
+            dynamic_until: 0.8,
+            mmas: false,
+            deposit: DepositRule::All,
+            objective_ranking: false,
+            objective: MetricsConfig::default(),
+            max_steps: None,
+            weight_cache: WeightCache::Auto,
+        }
+    }
+
+    /// `ieaco`: Sec. 4.1–4.5 (Table 2).
+    pub fn ieaco() -> Self {
+        Self::preset("ieaco").unwrap_or_else(Self::aco)
+    }
+
+    /// The preset called `name` (Table 2; see [`PRESET_NAMES`]):
+    /// `aco` (Eq. 2–5), `aco-1` (+4.1), `aco-2` (+4.2), `aco-3` (+4.3), `aco-4` (+4.4),
+    /// `ieaco` (+4.5: dynamic ρ and Q, MMAS) and `ieaco-r` (+4.6: ranking by R).
+    pub fn preset(name: &str) -> Option<Self> {
+        let level = PRESET_NAMES.iter().position(|&p| p == name)?;
+        let mut c = Self::aco();
+        c.nonuniform_pheromone = level >= 1;
+        c.epsilon_greedy = level >= 2;
+        c.adaptive_exponents = level >= 3;
+        c.multi_objective_heuristic = level >= 4;
+        c.dynamic_update = level >= 5;
+        c.mmas = level >= 5;
+        c.objective_ranking = level >= 6;
+        Some(c)
+    }
+
+    /// Sets the parameter `key` (as the CLI spells it) from text.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), PlanError> {
+        let v = value.trim();
+        match key {
+            "ants" => self.ants = parse_count("ants", v)?,
+            "iterations" => self.iterations = parse_count("iterations", v)?,
+            "alpha" => self.alpha = parse_f64("alpha", v)?,
+            "beta" => self.beta = parse_f64("beta", v)?,
+            "rho" => self.rho = parse_f64("rho", v)?,
+            "q" => self.q = parse_f64("q", v)?,
+            "tau-initial" => self.tau_initial = parse_f64("tau-initial", v)?,
+            "heuristic" => {
+                self.heuristic = match v {
+                    "inverse-step" => BaseHeuristic::InverseStep,
+                    "inverse-goal-distance" => BaseHeuristic::InverseGoalDistance,
+                    _ => {
+                        return Err(bad_choice(
+                            "heuristic",
+                            v,
+                            "inverse-step, inverse-goal-distance",
+                        ));
+                    }
+                }
+            }
+            "nonuniform-pheromone" => {
+                self.nonuniform_pheromone = parse_bool("nonuniform-pheromone", v)?
+            }
+            "epsilon-greedy" => self.epsilon_greedy = parse_bool("epsilon-greedy", v)?,
+            "epsilon-peak" => self.epsilon_peak = parse_f64("epsilon-peak", v)?,
+            "epsilon-centre" => self.epsilon_centre = parse_f64("epsilon-centre", v)?,
+            "adaptive-exponents" => self.adaptive_exponents = parse_bool("adaptive-exponents", v)?,
+            "alpha-offset" => self.alpha_offset = parse_f64("alpha-offset", v)?,
+            "multi-objective-heuristic" => {
+                self.multi_objective_heuristic = parse_bool("multi-objective-heuristic", v)?
+            }
+            "turn-angle" => {
+                self.turn_angle = match v {
+                    "s-j-t" => TurnAngle::StartTarget,
+                    "heading-change" => TurnAngle::HeadingChange,
+                    _ => return Err(bad_choice("turn-angle", v, "s-j-t, heading-change")),
+                }
+            }
+            "delta-rule" => {
+                self.delta_rule = match v {
+                    "adaptive" => DeltaRule::Adaptive,
+                    "fixed" => DeltaRule::Fixed,
+                    _ => return Err(bad_choice("delta-rule", v, "adaptive, fixed")),
+                }
+            }
+            "delta1" => self.delta1 = parse_f64("delta1", v)?,
+            "delta2" => self.delta2 = parse_f64("delta2", v)?,
+            "angle-weight" => self.angle_weight = parse_f64("angle-weight", v)?,
+            "dynamic-update" => self.dynamic_update = parse_bool("dynamic-update", v)?,
+            "dynamic-until" => self.dynamic_until = parse_f64("dynamic-until", v)?,
+            "mmas" => self.mmas = parse_bool("mmas", v)?,
+            "deposit" => {
+                self.deposit = match v {
+                    "all" => DepositRule::All,
+                    "iteration-best" => DepositRule::IterationBest,
+                    "best-so-far" => DepositRule::BestSoFar,
+                    _ => return Err(bad_choice("deposit", v, "all, iteration-best, best-so-far")),
+                }
+            }
+            "objective-ranking" => self.objective_ranking = parse_bool("objective-ranking", v)?,
+            "h-length" => self.objective.weights.h_length = parse_f64("h-length", v)?,
+            "h-safety" => self.objective.weights.h_safety = parse_f64("h-safety", v)?,
+            "h-energy" => self.objective.weights.h_energy = parse_f64("h-energy", v)?,
+            "safety-radius" => {
+                self.objective.safety.safety_radius_m = parse_f64("safety-radius", v)?
+            }
+            "max-steps" => {
+                self.max_steps = if v == "auto" {
+                    None
+                } else {
+                    Some(parse_count("max-steps", v)?)
+                }
+            }
+            "weight-cache" => {
+                self.weight_cache = match v {
+                    "auto" => WeightCache::Auto,
+                    "table" => WeightCache::Table,
+                    "on-demand" => WeightCache::OnDemand,
+                    _ => return Err(bad_choice("weight-cache", v, "auto, table, on-demand")),
+                }
+            }
+            other => {
+                return Err(PlanError::InvalidParameter {
+                    name: "parameter",
+                    reason: format!(
+                        "unknown ACO parameter `{other}` (known: {})",
+                        Self::PARAMETER_NAMES.join(", ")
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// This configuration with every `(key, value)` applied in order, then validated.
+    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, PlanError> {
+        for (k, v) in overrides {
+            self.set(k.trim(), v)?;
+        }
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Rejects parameters the equations cannot take, naming the parameter as the CLI spells
+    /// it: M = 0, K = 0, ρ outside (0, 1) (and ρ(k) of Eq. 14 reaching 1), negative or
+    /// non-finite α, β, weights, Q ≤ 0, τ_initial ≤ 0, δ1 + δ2 ≠ 1, NaN anywhere.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if self.ants == 0 {
+            return Err(invalid("ants", "M must be at least 1".into()));
+        }
+        if self.iterations == 0 {
+            return Err(invalid("iterations", "K must be at least 1".into()));
+        }
+        non_negative("alpha", self.alpha)?;
+        non_negative("beta", self.beta)?;
+        positive("q", self.q)?;
+        positive("tau-initial", self.tau_initial)?;
+        if !(self.rho.is_finite() && self.rho > 0.0 && self.rho < 1.0) {
+            return Err(invalid(
+                "rho",
+                format!("{} is not in (0, 1) (Eq. 4)", self.rho),
+            ));
+        }
+        unit_interval("epsilon-peak", self.epsilon_peak)?;
+        unit_interval("epsilon-centre", self.epsilon_centre)?;
+        if !(self.alpha_offset.is_finite() && self.alpha_offset >= 1.0) {
+            return Err(invalid(
+                "alpha-offset",
+                format!(
+                    "{} is below 1, so α(k) of Eq. 10 would turn negative",
+                    self.alpha_offset
+                ),
+            ));
+        }
+        unit_interval("delta1", self.delta1)?;
+        unit_interval("delta2", self.delta2)?;
+        if (self.delta1 + self.delta2 - 1.0).abs() > 1e-9 {
+            return Err(invalid(
+                "delta2",
+                format!(
+                    "delta1 + delta2 = {} + {} must be 1 (Eq. 12)",
+                    self.delta1, self.delta2
+                ),
+            ));
+        }
+        non_negative("angle-weight", self.angle_weight)?;
+        unit_interval("dynamic-until", self.dynamic_until)?;
+        if self.dynamic_update {
+            // ρ(k) of Eq. 14 peaks just below ρ (1 + until).
+            let peak = self.rho * (1.0 + self.dynamic_until);
+            if peak >= 1.0 {
+                return Err(invalid(
+                    "rho",
+                    format!(
+                        "with dynamic-update, ρ(k) = ρ (1 + k/K) reaches {peak} ≥ 1 before {}K (Eq. 14)",
+                        self.dynamic_until
+                    ),
+                ));
+            }
+        }
+        non_negative("h-length", self.objective.weights.h_length)?;
+        non_negative("h-safety", self.objective.weights.h_safety)?;
+        non_negative("h-energy", self.objective.weights.h_energy)?;
+        non_negative("safety-radius", self.objective.safety.safety_radius_m)?;
+        if self.objective_ranking {
+            let w = &self.objective.weights;
+            if w.h_length + w.h_safety + w.h_energy <= 0.0 {
+                return Err(invalid(
+                    "h-length",
+                    "objective-ranking needs at least one positive weight".into(),
+                ));
+            }
+            self.objective.energy.validate()?;
+            self.objective.safety.validate()?;
+        }
+        if self.max_steps == Some(0) {
+            return Err(invalid(
+                "max-steps",
+                "the step cap must be at least 1".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn invalid(name: &'static str, reason: String) -> PlanError {
+    PlanError::InvalidParameter { name, reason }
+}
+
+fn bad_choice(name: &'static str, value: &str, known: &str) -> PlanError {
+    invalid(
+        name,
+        format!("unknown value `{value}` (expected one of {known})"),
+    )
+}
+
+fn parse_f64(name: &'static str, v: &str) -> Result<f64, PlanError> {
+    let x: f64 = v
+        .parse()
+        .map_err(|_| invalid(name, format!("`{v}` is not a number")))?;
+    if !x.is_finite() {
+        return Err(invalid(name, format!("`{v}` is not a finite number")));
+    }
+    Ok(x)
+}
+
+fn parse_count(name: &'static str, v: &str) -> Result<usize, PlanError> {
+    v.parse()
+        .map_err(|_| invalid(name, format!("`{v}` is not a non-negative whole number")))
+}
+
+fn parse_bool(name: &'static str, v: &str) -> Result<bool, PlanError> {
+    match v {
+        "true" | "on" | "yes" | "1" => Ok(true),
+        "false" | "off" | "no" | "0" => Ok(false),
+        _ => Err(invalid(
+            name,
+            format!("`{v}` is not a boolean (true/false)"),
+        )),
+    }
+}
+
+fn non_negative(name: &'static str, x: f64) -> Result<(), PlanError> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            name,
+            format!("{x} is not a finite non-negative number"),
+        ))
+    }
+}
+
+fn positive(name: &'static str, x: f64) -> Result<(), PlanError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            name,
+            format!("{x} is not a finite positive number"),
+        ))
+    }
+}
+
+fn unit_interval(name: &'static str, x: f64) -> Result<(), PlanError> {
+    if x.is_finite() && (0.0..=1.0).contains(&x) {
+        Ok(())
+    } else {
+        Err(invalid(name, format!("{x} is not in [0, 1]")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rejected(overrides: &[(&str, &str)]) -> &'static str {
+        let o: Vec<(String, String)> = overrides
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        match AcoConfig::ieaco().with_overrides(&o) {
+            Err(PlanError::InvalidParameter { name, .. }) => name,
+            other => panic!("{overrides:?} must be rejected, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn presets_add_the_strategies_of_table_2_in_order() {
+        let flags = |c: &AcoConfig| {
+            [
+                c.nonuniform_pheromone,
+                c.epsilon_greedy,
+                c.adaptive_exponents,
+                c.multi_objective_heuristic,
+                c.dynamic_update && c.mmas,
+                c.objective_ranking,
+            ]
+        };
+        for (level, name) in PRESET_NAMES.iter().enumerate() {
+            let c = AcoConfig::preset(name).unwrap();
+            c.validate().unwrap();
+            let f = flags(&c);
+            for (i, on) in f.iter().enumerate() {
+                assert_eq!(*on, i < level, "{name}: strategy 4.{}", i + 1);
+            }
+            assert_eq!((c.ants, c.iterations, c.alpha, c.beta), (50, 100, 1.0, 7.0));
+            assert_eq!((c.rho, c.q), (0.3, 1.0));
+        }
+        assert!(AcoConfig::preset("ieaco-x").is_none());
+        assert_eq!(AcoConfig::default(), AcoConfig::preset("ieaco").unwrap());
+    }
+
+    #[test]
+    fn bad_parameters_are_rejected_by_name() {
+        assert_eq!(rejected(&[("ants", "0")]), "ants");
+        assert_eq!(rejected(&[("iterations", "0")]), "iterations");
+        assert_eq!(rejected(&[("rho", "0")]), "rho");
+        assert_eq!(rejected(&[("rho", "1")]), "rho");
+        assert_eq!(rejected(&[("rho", "-0.2")]), "rho");
+        // ρ(k) = 0.6 · 1.8 ≥ 1 under Eq. 14.
+        assert_eq!(rejected(&[("rho", "0.6")]), "rho");
+        assert_eq!(rejected(&[("alpha", "-1")]), "alpha");
+        assert_eq!(rejected(&[("beta", "NaN")]), "beta");
+        assert_eq!(rejected(&[("q", "0")]), "q");
+        assert_eq!(rejected(&[("h-energy", "-0.2")]), "h-energy");
+        assert_eq!(rejected(&[("delta1", "0.2")]), "delta2");
+        assert_eq!(rejected(&[("delta1", "1.5"), ("delta2", "-0.5")]), "delta1");
+        assert_eq!(rejected(&[("epsilon-peak", "1.2")]), "epsilon-peak");
+        assert_eq!(rejected(&[("alpha-offset", "0.9")]), "alpha-offset");
+        assert_eq!(rejected(&[("max-steps", "0")]), "max-steps");
+        assert_eq!(rejected(&[("ants", "-3")]), "ants");
+        assert_eq!(rejected(&[("mmas", "maybe")]), "mmas");
+        assert_eq!(rejected(&[("turn-angle", "sit")]), "turn-angle");
+        assert_eq!(rejected(&[("gamma", "1")]), "parameter");
+        // Without dynamic-update, ρ = 0.6 is fine.
+        let o = [("rho", "0.6"), ("dynamic-update", "false")];
+        let o: Vec<_> = o
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        assert_eq!(AcoConfig::ieaco().with_overrides(&o).unwrap().rho, 0.6);
+    }
+
+    #[test]
+    fn every_listed_parameter_can_be_set() {
+        let value = |name: &str| match name {
+            "heuristic" => "inverse-step",
+            "turn-angle" => "heading-change",
+            "delta-rule" => "fixed",
+            "weight-cache" => "on-demand",
+            "deposit" => "iteration-best",
+            "nonuniform-pheromone"
+            | "epsilon-greedy"
+            | "adaptive-exponents"
+            | "multi-objective-heuristic"
+            | "dynamic-update"
+            | "mmas"
+            | "objective-ranking" => "false",
+            "ants" | "iterations" | "max-steps" => "7",
+            "delta1" | "delta2" | "epsilon-peak" | "dynamic-until" => "0.5",
+            "epsilon-centre" => "0.4",
+            "alpha-offset" => "1.2",
+            _ => "0.25",
+        };
+        for name in AcoConfig::PARAMETER_NAMES {
+            let mut c = AcoConfig::ieaco();
+            let before = c.clone();
+            c.set(name, value(name)).unwrap();
+            if c == before && value(name) == "false" {
+                c.set(name, "true").unwrap();
+            }
+            if name.starts_with("delta") && *name != "delta-rule" {
+                c.delta1 = 0.5;
+                c.delta2 = 0.5;
+            }
+            assert_ne!(c, before, "setting {name} changed nothing");
+            c.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        let mut c = AcoConfig::ieaco();
+        c.set("max-steps", "12").unwrap();
+        c.set("max-steps", "auto").unwrap();
+        assert_eq!(c.max_steps, None);
+    }
+}

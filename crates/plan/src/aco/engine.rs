@@ -1,0 +1,314 @@
+//! The colony loop: K iterations of M ants, the pheromone update and the statistics.
+//!
+//! **Iteration k (1..=K).** α(k), β(k) (Eq. 10–11 or fixed), ε0(k) (Eq. 9) and the heuristic's
+//! δ2(k) (Eq. 13) are fixed for the iteration; the M ants walk in parallel (rayon), each from
+//! its own RNG stream; their walks are collected into a vector indexed by ant and everything
+//! after that is sequential in ant order, so the result does not depend on the number of
+//! threads. Then: the iteration's best ant by the ranking key (length, or R of Eq. 31 under
+//! Sec. 4.6; ties go to the lowest ant index) updates the best so far; every ant that reached T
+//! deposits `Q(k)/L` (or `Q(k)/R`) on each directed edge of its path (Eq. 5, L in cells; the
+//! `deposit` option can restrict this to the iteration-best or best-so-far ant); the
+//! field evaporates with ρ(k) and takes the deposits (Eq. 4, with Eq. 14–15 when dynamic); with
+//! MMAS the field is clamped to the bounds of Eq. 17 computed from ρ(k) and the best length so
+//! far (Eq. 16). Ants that fail deposit nothing and are counted.
+//!
+//! **Randomness.** The plan's seed gives one ChaCha8 key (`seed_from_u64`); ant m of iteration k
+//! uses that key with stream number `k << 32 | m` (ChaCha's 64-bit nonce), from word 0. Streams are independent
+//! and fixed by (seed, k, m) alone.
+
+use std::sync::Mutex;
+
+use antnav_grid::distance::distance_transform;
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
+use rayon::prelude::*;
+
+use super::ant::{AntScratch, AntWalk, EtaModel, Transition};
+use super::config::{AcoConfig, DepositRule, WeightCache};
+use super::pheromone::PheromoneField;
+use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds};
+use super::stats::{convergence, iteration_stats};
+use super::topology::Topology;
+use crate::metrics::{PathMetrics, count_turns};
+use crate::{
+    IterationSnapshot, PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats,
+    validate_request,
+};
+
+/// The RNG stream of ant `ant` in iteration `k`.
+pub(crate) fn stream_id(k: usize, ant: usize) -> u64 {
+    ((k as u64) << 32) | ant as u64
+}
+
+/// How ants are ranked and how much they deposit.
+enum Ranking<'a> {
+    /// By length (Eq. 5: `Q/L`).
+    Length,
+    /// By the objective R of Eq. 31 (Sec. 4.6: `Q/R`), with the clearance of every cell.
+    Objective {
+        clearance_m: Vec<f64>,
+        config: &'a crate::metrics::MetricsConfig,
+    },
+}
+
+/// The best path so far.
+struct Best {
+    cells: Vec<u32>,
+    key: f64,
+    length_cells: f64,
+}
+
+/// Runs the colony of `config` on `request` (see the module docs).
+pub(crate) fn run(
+    config: &AcoConfig,
+    request: &PlanRequest<'_>,
+    seed: u64,
+    observer: &mut dyn PlanObserver,
+) -> Result<PlanOutcome, PlanError> {
+    config.validate()?;
+    validate_request(request)?;
+    let grid = request.grid;
+    let topo = Topology::new(grid, request.start, request.goal, request.diagonal);
+    let mut field = PheromoneField::new(&topo, config.tau_initial, config.nonuniform_pheromone);
+    let eta = if config.multi_objective_heuristic {
+        EtaModel::MultiObjective {
+            turn: config.turn_angle,
+            delta: config.delta_rule,
+            delta1: config.delta1,
+            delta2: config.delta2,
+            angle_weight: config.angle_weight,
+        }
+    } else {
+        EtaModel::base(config.heuristic)
+    };
+    let ranking = if config.objective_ranking {
+        let field = distance_transform(grid);
+        Ranking::Objective {
+            clearance_m: field.as_slice().to_vec(),
+            config: &config.objective,
+        }
+    } else {
+        Ranking::Length
+    };
+    let build_tables = match config.weight_cache {
+        WeightCache::Auto => topo.cells <= WeightCache::TABLE_MAX_CELLS,
+        WeightCache::Table => true,
+        WeightCache::OnDemand => false,
+    };
+    let max_steps = config
+        .max_steps
+        .map_or(2 * topo.free_cells as u64, |s| s as u64);
+    let (m, big_k) = (config.ants, config.iterations);
+    let kf = big_k as f64;
+    let key = ChaCha8Rng::seed_from_u64(seed).get_seed();
+    let pool: Mutex<Vec<AntScratch>> = Mutex::new(Vec::new());
+    let resolution_m = grid.resolution_m();
+    let wants_pheromone = observer.wants_pheromone();
+
+    let mut best: Option<Best> = None;
+    let mut iterations = Vec::with_capacity(big_k);
+    let mut iteration_keys = Vec::with_capacity(big_k);
+    let mut best_keys = Vec::with_capacity(big_k);
+    let (mut steps_total, mut ants_failed, mut ants_total) = (0u64, 0u64, 0u64);
+
+    for k in 1..=big_k {
+        if request.budget.is_cancelled() {
+            return Err(PlanError::Cancelled);
+        }
+        let kk = k as f64;
+        let (alpha, beta) = if config.adaptive_exponents {
+            (
+                alpha_at(config.alpha, config.alpha_offset, kk, kf),
+                beta_at(config.beta, kk, kf),
+            )
+        } else {
+            (config.alpha, config.beta)
+        };
+        let eps0 = config
+            .epsilon_greedy
+            .then(|| epsilon0(kk, kf, config.epsilon_peak, config.epsilon_centre));
+        let walks: Vec<AntWalk> = {
+            let transition = Transition::new(
+                &topo,
+                &field,
+                alpha,
+                beta,
+                eta,
+                eps0,
+                kk,
+                kf,
+                max_steps,
+                build_tables,
+            );
+            (0..m)
+                .into_par_iter()
+                .map(|ant| {
+                    let mut rng = ChaCha8Rng::from_seed(key);
+                    rng.set_stream(stream_id(k, ant));
+                    let taken = pool.lock().ok().and_then(|mut p| p.pop());
+                    let mut scratch = taken.unwrap_or_else(|| AntScratch::new(topo.cells));
+                    let walk = transition.walk(&mut rng, &mut scratch);
+                    if let Ok(mut p) = pool.lock() {
+                        p.push(scratch);
+                    }
+                    walk
+                })
+                .collect()
+        };
+
+        // Sequential reduction in ant order.
+        let mut lengths = Vec::with_capacity(m);
+        let mut keys = Vec::with_capacity(m);
+        let mut iteration_best: Option<(usize, f64)> = None;
+        for (ant, w) in walks.iter().enumerate() {
+            steps_total += w.steps;
+            ants_total += 1;
+            if !w.succeeded() {
+                ants_failed += 1;
+                keys.push(f64::NAN);
+                continue;
+            }
+            let length = w.length_cells();
+            let key = match &ranking {
+                Ranking::Length => length,
+                Ranking::Objective {
+                    clearance_m,
+                    config,
+                } => objective_of(&topo, grid, &w.cells, clearance_m, config)?,
+            };
+            lengths.push(length);
+            keys.push(key);
+            if iteration_best.is_none_or(|(_, b)| key < b) {
+                iteration_best = Some((ant, key));
+            }
+        }
+        if let Some((ant, key)) = iteration_best
+            && best.as_ref().is_none_or(|b| key < b.key)
+        {
+            best = Some(Best {
+                cells: walks[ant].cells.clone(),
+                key,
+                length_cells: walks[ant].length_cells(),
+            });
+        }
+        iteration_keys.push(iteration_best.map(|(_, key)| key));
+        best_keys.push(best.as_ref().map(|b| b.key));
+
+        // Pheromone update (Eq. 4–5, 14–17).
+        let (rho, q) = if config.dynamic_update {
+            (
+                rho_at(config.rho, kk, kf, config.dynamic_until),
+                q_at(config.q, kk, kf, m, config.dynamic_until),
+            )
+        } else {
+            (config.rho, config.q)
+        };
+        match config.deposit {
+            DepositRule::All => {
+                for (w, &key) in walks.iter().zip(&keys) {
+                    if w.succeeded() {
+                        deposit_path(&mut field, &topo, &w.cells, q / key);
+                    }
+                }
+            }
+            DepositRule::IterationBest => {
+                if let Some((ant, key)) = iteration_best {
+                    deposit_path(&mut field, &topo, &walks[ant].cells, q / key);
+                }
+            }
+            DepositRule::BestSoFar => {
+                if let Some(b) = &best {
+                    deposit_path(&mut field, &topo, &b.cells, q / b.key);
+                }
+            }
+        }
+        let bounds = match (&best, config.mmas) {
+            (Some(b), true) => Some(tau_bounds(topo.d_st, rho, b.length_cells, topo.free_cells)),
+            _ => None,
+        };
+        field.update(rho, bounds);
+
+        let stats = iteration_stats(
+            k,
+            &lengths,
+            m,
+            best.as_ref().map(|b| b.length_cells),
+            resolution_m,
+        );
+        let iteration_best_path =
+            iteration_best.map(|(ant, _)| to_coords(&topo, &walks[ant].cells));
+        let best_path = best.as_ref().map(|b| to_coords(&topo, &b.cells));
+        let pheromone = wants_pheromone.then(|| field.per_cell(&topo));
+        observer.on_iteration(&IterationSnapshot {
+            stats: &stats,
+            iteration_best_path: iteration_best_path.as_deref(),
+            best_path: best_path.as_deref(),
+            pheromone_per_cell: pheromone.as_deref(),
+        });
+        iterations.push(stats);
+        if request
+            .budget
+            .max_expansions
+            .is_some_and(|cap| steps_total >= cap)
+        {
+            break;
+        }
+    }
+
+    let Some(best) = best else {
+        if request
+            .budget
+            .max_expansions
+            .is_some_and(|cap| steps_total >= cap)
+        {
+            return Err(PlanError::BudgetExhausted {
+                expanded: steps_total,
+            });
+        }
+        return Err(PlanError::NoAntSucceeded {
+            iterations: iterations.len(),
+            ants_failed,
+        });
+    };
+    let path = to_coords(&topo, &best.cells);
+    Ok(PlanOutcome {
+        turns: count_turns(&path),
+        length_m: best.length_cells * resolution_m,
+        path,
+        stats: PlanStats {
+            nodes_expanded: steps_total,
+            iterations,
+            convergence: Some(convergence(&iteration_keys, &best_keys)),
+            ants_failed,
+            ants_total,
+        },
+    })
+}
+
+/// Adds `amount` to every directed edge of `cells` (Eq. 5).
+fn deposit_path(field: &mut PheromoneField, topo: &Topology, cells: &[u32], amount: f64) {
+    for pair in cells.windows(2) {
+        if let Some(d) = topo.direction(pair[0], pair[1]) {
+            field.deposit(pair[0] as usize * 8 + d, amount);
+        }
+    }
+}
+
+fn to_coords(topo: &Topology, cells: &[u32]) -> Vec<antnav_grid::GridCoord> {
+    cells.iter().map(|&c| topo.coord(c)).collect()
+}
+
+/// R of Eq. 31 for an ant's path (the time term is 0: the colony reads no clock).
+fn objective_of(
+    topo: &Topology,
+    grid: &antnav_grid::OccupancyGrid,
+    cells: &[u32],
+    clearance_m: &[f64],
+    config: &crate::metrics::MetricsConfig,
+) -> Result<f64, PlanError> {
+    let path = to_coords(topo, cells);
+    let w = topo.width;
+    let metrics =
+        PathMetrics::evaluate_with_clearance(&path, grid, |c| clearance_m[c.y * w + c.x], config)?;
+    Ok(metrics.objective)
+}

@@ -1,0 +1,84 @@
+//! The ant-colony engine: IEACO (Li, Wei & Wu, Sensors 2025, 25(5), 1326) with its six
+//! strategies of Sec. 4.1–4.6 as independent switches, classic ACO (Eq. 2–5) and the paper's
+//! ablations as named presets of one [`AcoConfig`].
+//!
+//! - [`config`]: parameters with the paper's defaults and equation numbers, presets, overrides
+//!   by name, validation.
+//! - [`schedule`]: the per-iteration formulas (Eq. 7, 9–11, 13–15, 17) as pure functions.
+//! - `ant`: one ant's walk (roulette of Eq. 2, ε-greedy of Eq. 8, heuristics of Eq. 3 and
+//!   12, tabu list, backtracking, step cap).
+//! - `pheromone`: the field on directed edges (Eq. 4–7, 16).
+//! - `engine`: the colony loop, parallel over ants with one RNG stream per (seed,
+//!   iteration, ant).
+//!
+//! Equation readings follow `shared/docs/paper-notes.md`; where it marks a reading as a choice,
+//! the choice is an option of [`AcoConfig`] with a documented default.
+
+pub mod config;
+pub mod schedule;
+
+mod ant;
+mod engine;
+mod pheromone;
+mod stats;
+mod topology;
+
+pub use config::{
+    AcoConfig, BaseHeuristic, DeltaRule, DepositRule, PRESET_NAMES, TurnAngle, WeightCache,
+};
+
+use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};
+
+/// An ant-colony planner: a name (the preset's, for reports) and a validated configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AcoPlanner {
+    name: String,
+    config: AcoConfig,
+}
+
+impl AcoPlanner {
+    /// A planner called `name` running `config` (validated here).
+    pub fn new(name: impl Into<String>, config: AcoConfig) -> Result<Self, PlanError> {
+        config.validate()?;
+        Ok(Self {
+            name: name.into(),
+            config,
+        })
+    }
+
+    /// The preset called `name` (see [`PRESET_NAMES`]) with `overrides` (`key=value` pairs, as
+    /// [`AcoConfig::set`] spells them) applied.
+    pub fn preset(name: &str, overrides: &[(String, String)]) -> Result<Self, PlanError> {
+        let config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
+            name: "planner",
+            reason: format!(
+                "unknown ACO preset `{name}` (known: {})",
+                PRESET_NAMES.join(", ")
+            ),
+        })?;
+        Self::new(name, config.with_overrides(overrides)?)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &AcoConfig {
+        &self.config
+    }
+}
+
+impl Planner for AcoPlanner {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Runs the colony (see the `engine` module). Rejects an invalid configuration and an
+    /// invalid or unreachable request (`NoPath`) before any ant is released; fails with
+    /// `NoAntSucceeded` when no ant reaches the goal in K iterations.
+    fn plan(
+        &self,
+        request: &PlanRequest<'_>,
+        seed: u64,
+        observer: &mut dyn PlanObserver,
+    ) -> Result<PlanOutcome, PlanError> {
+        engine::run(&self.config, request, seed, observer)
+    }
+}

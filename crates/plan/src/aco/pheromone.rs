@@ -1,0 +1,155 @@
+//! Pheromone on directed edges (`cell * 8 + dir`), stored as `ln τ`.
+//!
+//! The logarithm makes evaporation (Eq. 4's `(1 − ρ) τ`) one addition per edge, the MMAS clamp
+//! (Eq. 16) a comparison, and the transition weight `τ^α` one `exp(α ln τ)`; only the edges that
+//! received a deposit this iteration pay a `ln`/`exp` pair.
+
+use super::schedule::initial_pheromone;
+use super::topology::Topology;
+
+/// The pheromone field of one plan.
+#[derive(Debug, Clone)]
+pub(crate) struct PheromoneField {
+    ln_tau: Vec<f64>,
+    delta: Vec<f64>,
+    touched: Vec<u32>,
+}
+
+impl PheromoneField {
+    /// Initial pheromone: uniform `τ_initial`, or Eq. 6–7 when `nonuniform`, where edge
+    /// i → j starts at the node value of j. Edges that are not allowed hold `ln 0 = −∞`.
+    pub fn new(topo: &Topology, tau_initial: f64, nonuniform: bool) -> Self {
+        let mut ln_tau = vec![f64::NEG_INFINITY; topo.cells * 8];
+        for i in 0..topo.cells {
+            let mask = topo.allowed[i];
+            for d in 0..8 {
+                if mask & (1 << d) == 0 {
+                    continue;
+                }
+                let j = topo.step(i as u32, d) as usize;
+                let tau = if nonuniform {
+                    initial_pheromone(
+                        topo.d_goal[j],
+                        topo.d_st,
+                        topo.free_neighbours[j] as usize,
+                        tau_initial,
+                    )
+                } else {
+                    tau_initial
+                };
+                ln_tau[i * 8 + d] = tau.ln();
+            }
+        }
+        Self {
+            delta: vec![0.0; ln_tau.len()],
+            ln_tau,
+            touched: Vec::new(),
+        }
+    }
+
+    /// `ln τ` of edge `e`.
+    #[inline]
+    pub fn ln_tau(&self, e: usize) -> f64 {
+        self.ln_tau[e]
+    }
+
+    /// `τ` of edge `e`.
+    #[cfg(test)]
+    pub fn tau(&self, e: usize) -> f64 {
+        self.ln_tau[e].exp()
+    }
+
+    /// Adds `amount` (> 0) to the pending deposit `Δτ` of edge `e` (Eq. 4–5).
+    pub fn deposit(&mut self, e: usize, amount: f64) {
+        if self.delta[e] == 0.0 {
+            self.touched.push(e as u32);
+        }
+        self.delta[e] += amount;
+    }
+
+    /// Eq. 4: `τ ← (1 − ρ) τ + Δτ` on every edge with the pending deposits, then, with
+    /// `bounds = Some((τ_min, τ_max))`, the MMAS clamp of Eq. 16.
+    pub fn update(&mut self, rho: f64, bounds: Option<(f64, f64)>) {
+        let keep = (1.0 - rho).ln();
+        for x in &mut self.ln_tau {
+            *x += keep;
+        }
+        for &e in &self.touched {
+            let e = e as usize;
+            self.ln_tau[e] = (self.ln_tau[e].exp() + self.delta[e]).ln();
+            self.delta[e] = 0.0;
+        }
+        self.touched.clear();
+        if let Some((lo, hi)) = bounds {
+            let (lo, hi) = (lo.ln(), hi.ln());
+            for x in &mut self.ln_tau {
+                *x = x.clamp(lo, hi);
+            }
+        }
+    }
+
+    /// Pheromone per cell for observers: the largest τ on an allowed edge entering the cell
+    /// (0 for a cell no edge enters).
+    pub fn per_cell(&self, topo: &Topology) -> Vec<f64> {
+        let mut best = vec![f64::NEG_INFINITY; topo.cells];
+        for i in 0..topo.cells {
+            let mask = topo.allowed[i];
+            for d in 0..8 {
+                if mask & (1 << d) != 0 {
+                    let j = topo.step(i as u32, d) as usize;
+                    best[j] = best[j].max(self.ln_tau[i * 8 + d]);
+                }
+            }
+        }
+        best.into_iter().map(f64::exp).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+
+    #[test]
+    fn evaporation_deposit_and_clamp_follow_eq_4_and_16() {
+        let g = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        let topo = Topology::new(
+            &g,
+            GridCoord::new(0, 0),
+            GridCoord::new(2, 2),
+            DiagonalRule::NoCornerCutting,
+        );
+        let mut f = PheromoneField::new(&topo, 2.0, false);
+        let (e0, e1) = (0, 1); // (0,0)→E, (0,0)→NE
+        assert!((f.tau(e0) - 2.0).abs() < 1e-12);
+        f.deposit(e0, 0.5);
+        f.deposit(e0, 0.25);
+        f.update(0.3, None);
+        assert!((f.tau(e0) - (0.7 * 2.0 + 0.75)).abs() < 1e-12);
+        assert!((f.tau(e1) - 1.4).abs() < 1e-12);
+        f.update(0.5, Some((0.1, 1.0)));
+        assert!((f.tau(e0) - 1.0).abs() < 1e-12);
+        assert!((f.tau(e1) - 0.7).abs() < 1e-12);
+        // Edges leaving the grid are not allowed and stay unused; (0,0)→W is index 4.
+        assert!(topo.allowed[0] & (1 << 4) == 0);
+        let cells = f.per_cell(&topo);
+        // (1,0) is entered from (0,0) by e0 (clamped to 1.0) and from others at ≤ 1.0.
+        assert!((cells[1] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn nonuniform_edges_start_at_the_value_of_their_target_node() {
+        let g = OccupancyGrid::new(4, 4, 1.0).unwrap();
+        let topo = Topology::new(
+            &g,
+            GridCoord::new(0, 3),
+            GridCoord::new(3, 0),
+            DiagonalRule::NoCornerCutting,
+        );
+        let f = PheromoneField::new(&topo, 1.0, true);
+        // Edge (2,0) → E enters the goal (3,0), a corner with 3 free neighbours: D = e^(−1/d_ST).
+        let e = 2 * 8;
+        let expect = (-1.0 / topo.d_st).exp() * 3.0 / 8.0;
+        assert!((f.tau(e) - expect).abs() < 1e-12);
+    }
+}

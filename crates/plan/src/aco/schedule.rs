@@ -1,0 +1,193 @@
+//! The paper's per-iteration schedules and closed-form terms, as pure functions of the
+//! iteration `k` (0..=K): Eq. 7, 9, 10, 11, 13, 14, 15 and 17.
+//!
+//! Every formula is read as `shared/docs/paper-notes.md` says; the reading is repeated on each
+//! function. They are kept free of any engine state so that unit tests can pin their values.
+
+/// `D` of Eq. 7: `exp(−d_iT / d_ST)` with both distances clamped to at least one cell
+/// ("d ≥ 1", Sec. 4.1). It is about `e^−1` at S and `exp(−1/d_ST)` (close to 1) at T, so the
+/// decay does not flatten out far from T, the reason the paper gives for bringing in `d_ST`.
+pub fn distance_factor(d_it_cells: f64, d_st_cells: f64) -> f64 {
+    (-(d_it_cells.max(1.0)) / d_st_cells.max(1.0)).exp()
+}
+
+/// Eq. 6: the non-uniform initial pheromone of cell i, `D · (n/8) · τ_initial`, with `n` the
+/// number of free cells among the 8 neighbours of i (ignoring the diagonal rule).
+pub fn initial_pheromone(
+    d_it_cells: f64,
+    d_st_cells: f64,
+    free_neighbours: usize,
+    tau_initial: f64,
+) -> f64 {
+    distance_factor(d_it_cells, d_st_cells) * (free_neighbours as f64 / 8.0) * tau_initial
+}
+
+/// Eq. 9, as read: `ε0(k) = peak − (k − centre·K)² / K²`, clamped to [0, 1]. With the paper's
+/// `peak = 0.27` and `centre = 0.5` it is 0.02 at k = 0 and k = K and 0.27 at K/2: small early
+/// (mostly greedy), larger mid-run (explore), small late (converge), as Sec. 4.2 describes.
+pub fn epsilon0(k: f64, big_k: f64, peak: f64, centre: f64) -> f64 {
+    let u = (k - centre * big_k) / big_k;
+    (peak - u * u).clamp(0.0, 1.0)
+}
+
+/// Eq. 10, as read: `α(k) = α · (offset − e^(−k/K))` with the printed `offset = 11/10`: low
+/// early (0.1 α at k = 0), rising to ≈ 0.732 α at k = K ("lower α initially", Sec. 4.3).
+pub fn alpha_at(alpha: f64, offset: f64, k: f64, big_k: f64) -> f64 {
+    alpha * (offset - (-k / big_k).exp())
+}
+
+/// Eq. 11, as read: `β(k) = β · e^(−k/K)`: falls from β at k = 0 to β/e at k = K.
+pub fn beta_at(beta: f64, k: f64, big_k: f64) -> f64 {
+    beta * (-k / big_k).exp()
+}
+
+/// Eq. 13, as read for the candidate j: `δ2(k, j) = e^((k − K)/K) · (d_ST − d_jT) / d_ST`,
+/// clamped to [0, 1] (a candidate farther from T than S is gives 0). `δ1 = 1 − δ2`.
+pub fn delta2_at(k: f64, big_k: f64, d_st_cells: f64, d_jt_cells: f64) -> f64 {
+    let d_st = d_st_cells.max(1.0);
+    (((k - big_k) / big_k).exp() * (d_st - d_jt_cells) / d_st).clamp(0.0, 1.0)
+}
+
+/// Eq. 14, as printed: `ρ(k) = ρ (1 + k/K)` for `k < until·K` (the paper's `until` = 0.8),
+/// else ρ. [`crate::aco::AcoConfig::validate`] keeps `ρ (1 + until) < 1`.
+pub fn rho_at(rho: f64, k: f64, big_k: f64, until: f64) -> f64 {
+    if k < until * big_k {
+        rho * (1.0 + k / big_k)
+    } else {
+        rho
+    }
+}
+
+/// Eq. 15, as read: `Q(k) = Q · exp(−4k / (K · ln M))` for `k < until·K`, else Q. For
+/// M = 50 it falls smoothly to ≈ 0.44 Q at 0.8 K. `M = 1` (ln M = 0) keeps Q constant.
+pub fn q_at(q: f64, k: f64, big_k: f64, ants: usize, until: f64) -> f64 {
+    let ln_m = (ants as f64).ln();
+    if k < until * big_k && ln_m > 0.0 {
+        q * (-4.0 * k / (big_k * ln_m)).exp()
+    } else {
+        q
+    }
+}
+
+/// Eq. 17: the MMAS bounds `(τ_min, τ_max)` with `τ_max = d_ST / (2 ρ L_best)` and
+/// `τ_min = τ_max / N`, N the number of free cells of the map (our choice: the paper leaves N
+/// unnamed; the free-cell count makes `τ_min` shrink with the search space).
+pub fn tau_bounds(
+    d_st_cells: f64,
+    rho: f64,
+    best_length_cells: f64,
+    free_cells: usize,
+) -> (f64, f64) {
+    let tau_max = d_st_cells / (2.0 * rho * best_length_cells);
+    (tau_max / free_cells.max(1) as f64, tau_max)
+}
+
+/// The turning angle θ_j of Eq. 12 in the `s-j-t` reading: the deviation of the broken line
+/// S → j → T at j, `π − ∠SjT` in radians (0 on the straight S–T segment, π behind S or
+/// beyond T). Points given in cells; when j coincides with S or T the angle is 0.
+pub fn start_target_turn_angle(s: [f64; 2], j: [f64; 2], t: [f64; 2]) -> f64 {
+    let a = [s[0] - j[0], s[1] - j[1]];
+    let b = [t[0] - j[0], t[1] - j[1]];
+    let (na, nb) = (a[0].hypot(a[1]), b[0].hypot(b[1]));
+    if na == 0.0 || nb == 0.0 {
+        return 0.0;
+    }
+    let cos = ((a[0] * b[0] + a[1] * b[1]) / (na * nb)).clamp(-1.0, 1.0);
+    std::f64::consts::PI - cos.acos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{E, PI, SQRT_2};
+
+    fn close(a: f64, b: f64) {
+        assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    }
+
+    #[test]
+    fn epsilon0_is_0_02_at_the_ends_and_0_27_mid_run() {
+        close(epsilon0(0.0, 100.0, 0.27, 0.5), 0.02);
+        close(epsilon0(50.0, 100.0, 0.27, 0.5), 0.27);
+        close(epsilon0(100.0, 100.0, 0.27, 0.5), 0.02);
+        close(epsilon0(25.0, 100.0, 0.27, 0.5), 0.27 - 0.0625);
+        // Clamped at 0 when the peak is too small for the parabola.
+        assert_eq!(epsilon0(0.0, 100.0, 0.1, 0.5), 0.0);
+    }
+
+    #[test]
+    fn alpha_and_beta_follow_eq_10_and_11() {
+        close(alpha_at(1.0, 1.1, 0.0, 100.0), 0.1);
+        close(alpha_at(1.0, 1.1, 100.0, 100.0), 1.1 - 1.0 / E);
+        close(
+            alpha_at(2.0, 1.1, 50.0, 100.0),
+            2.0 * (1.1 - (-0.5f64).exp()),
+        );
+        close(beta_at(7.0, 0.0, 100.0), 7.0);
+        close(beta_at(7.0, 100.0, 100.0), 7.0 / E);
+        close(beta_at(7.0, 50.0, 100.0), 7.0 * (-0.5f64).exp());
+    }
+
+    #[test]
+    fn delta2_grows_with_k_and_towards_the_target() {
+        let d_st = 19.0 * SQRT_2;
+        // At T (d_jT = 0) in the last iteration δ2 = 1.
+        close(delta2_at(100.0, 100.0, d_st, 0.0), 1.0);
+        // At S it is 0 whatever k.
+        close(delta2_at(30.0, 100.0, d_st, d_st), 0.0);
+        // Half way, k = 0: e^−1 / 2.
+        close(delta2_at(0.0, 100.0, d_st, d_st / 2.0), 0.5 / E);
+        // Farther than S: clamped to 0.
+        assert_eq!(delta2_at(50.0, 100.0, d_st, d_st + 3.0), 0.0);
+    }
+
+    #[test]
+    fn rho_and_q_change_until_0_8k_then_return_to_the_base() {
+        close(rho_at(0.3, 0.0, 100.0, 0.8), 0.3);
+        close(rho_at(0.3, 50.0, 100.0, 0.8), 0.45);
+        close(rho_at(0.3, 79.0, 100.0, 0.8), 0.3 * 1.79);
+        close(rho_at(0.3, 80.0, 100.0, 0.8), 0.3);
+        close(q_at(1.0, 0.0, 100.0, 50, 0.8), 1.0);
+        close(q_at(1.0, 50.0, 100.0, 50, 0.8), (-2.0 / 50f64.ln()).exp());
+        // ≈ 0.44 Q just before 0.8 K for M = 50 (paper-notes).
+        let q79 = q_at(1.0, 79.9, 100.0, 50, 0.8);
+        assert!((q79 - 0.441).abs() < 0.002, "{q79}");
+        close(q_at(2.5, 80.0, 100.0, 50, 0.8), 2.5);
+        close(q_at(2.5, 10.0, 100.0, 1, 0.8), 2.5);
+    }
+
+    #[test]
+    fn mmas_bounds_follow_eq_17() {
+        let (lo, hi) = tau_bounds(19.0 * SQRT_2, 0.3, 29.799, 300);
+        close(hi, 19.0 * SQRT_2 / (0.6 * 29.799));
+        close(lo, hi / 300.0);
+    }
+
+    #[test]
+    fn eq_7_values_at_the_start_and_the_target() {
+        let d_st = 19.0 * SQRT_2; // cell 1 → cell 400 on 20×20
+        close(distance_factor(d_st, d_st), (-1.0f64).exp());
+        close(distance_factor(0.0, d_st), (-1.0 / d_st).exp());
+        // A corner start with all three neighbours free.
+        close(initial_pheromone(d_st, d_st, 3, 1.0), 3.0 / 8.0 / E);
+        // An open cell at T.
+        close(
+            initial_pheromone(0.0, d_st, 8, 2.0),
+            2.0 * (-1.0 / d_st).exp(),
+        );
+    }
+
+    #[test]
+    fn the_s_j_t_angle_is_zero_on_the_line_and_pi_behind_the_start() {
+        let (s, t) = ([0.5, 19.5], [19.5, 0.5]);
+        close(start_target_turn_angle(s, [10.0, 10.0], t), 0.0);
+        // acos near −1 loses half the digits.
+        assert!((start_target_turn_angle(s, [-0.5, 20.5], t) - PI).abs() < 1e-7);
+        close(start_target_turn_angle(s, s, t), 0.0);
+        // A right angle at j: S=(0,0), j=(1,0), T=(1,1) deviates by π/2.
+        close(
+            start_target_turn_angle([0.0, 0.0], [1.0, 0.0], [1.0, 1.0]),
+            PI / 2.0,
+        );
+    }
+}

@@ -1,0 +1,156 @@
+//! The map as the colony sees it: flat per-cell arrays built once per plan.
+//!
+//! Cells are row-major indices (`u32`, row 0 at the bottom); a directed edge is
+//! `cell * 8 + dir` with `dir` the index into [`MOVES`] (E, NE, N, NW, W, SW, S, SE). Which of
+//! the eight moves are allowed from a cell under the request's diagonal rule is precomputed as
+//! a bit mask, so an ant's step tests one bit per direction.
+
+use antnav_grid::{DiagonalRule, GridCoord, MOVES, OccupancyGrid};
+
+use super::schedule::start_target_turn_angle;
+
+/// True for the diagonal directions (odd indices of [`MOVES`]).
+pub(crate) fn is_diagonal(dir: usize) -> bool {
+    dir & 1 == 1
+}
+
+/// The heading change between two directions in steps of π/4 (0..=4).
+pub(crate) fn turn_class(previous: usize, next: usize) -> usize {
+    let d = (next + 8 - previous) & 7;
+    d.min(8 - d)
+}
+
+/// The precomputed map of one plan.
+#[derive(Debug, Clone)]
+pub(crate) struct Topology {
+    /// Columns.
+    pub width: usize,
+    /// Number of cells.
+    pub cells: usize,
+    /// Index offset of each direction.
+    pub offsets: [isize; 8],
+    /// Allowed directions out of each cell (bit `dir`), under the diagonal rule.
+    pub allowed: Vec<u8>,
+    /// Start cell.
+    pub start: u32,
+    /// Goal cell.
+    pub goal: u32,
+    /// Euclidean distance from each cell centre to the goal's, cells (`d_jT`).
+    pub d_goal: Vec<f64>,
+    /// `d_ST`, cells.
+    pub d_st: f64,
+    /// Free cells among the 8 neighbours of each cell (`n` of Eq. 6).
+    pub free_neighbours: Vec<u8>,
+    /// Number of free cells of the map (`N` of Eq. 17).
+    pub free_cells: usize,
+    /// θ_j of Eq. 12 in the `s-j-t` reading, per cell (rad).
+    pub theta_sjt: Vec<f64>,
+}
+
+impl Topology {
+    /// Builds the arrays for `grid`, `start`, `goal` under `rule`. Start and goal must be free
+    /// cells of the grid (checked by `validate_request` before).
+    pub fn new(
+        grid: &OccupancyGrid,
+        start: GridCoord,
+        goal: GridCoord,
+        rule: DiagonalRule,
+    ) -> Self {
+        let (w, h) = (grid.width(), grid.height());
+        let cells = w * h;
+        let mut offsets = [0isize; 8];
+        for (o, m) in offsets.iter_mut().zip(MOVES.iter()) {
+            *o = m.dx as isize + m.dy as isize * w as isize;
+        }
+        let mut allowed = vec![0u8; cells];
+        let mut free_neighbours = vec![0u8; cells];
+        let mut free_cells = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let c = GridCoord::new(x, y);
+                let i = y * w + x;
+                if !grid.is_free(c) {
+                    continue;
+                }
+                free_cells += 1;
+                let mut mask = 0u8;
+                for (d, m) in MOVES.iter().enumerate() {
+                    if grid.can_step(c, *m, rule) {
+                        mask |= 1 << d;
+                    }
+                }
+                allowed[i] = mask;
+                free_neighbours[i] = grid.free_neighbour_count(c) as u8;
+            }
+        }
+        let centre = |c: GridCoord| [c.x as f64 + 0.5, c.y as f64 + 0.5];
+        let (s, t) = (centre(start), centre(goal));
+        let mut d_goal = vec![0.0; cells];
+        let mut theta_sjt = vec![0.0; cells];
+        for (i, (dg, th)) in d_goal.iter_mut().zip(theta_sjt.iter_mut()).enumerate() {
+            let j = centre(GridCoord::new(i % w, i / w));
+            *dg = (j[0] - t[0]).hypot(j[1] - t[1]);
+            *th = start_target_turn_angle(s, j, t);
+        }
+        Self {
+            width: w,
+            cells,
+            offsets,
+            allowed,
+            start: (start.y * w + start.x) as u32,
+            goal: (goal.y * w + goal.x) as u32,
+            d_goal,
+            d_st: (s[0] - t[0]).hypot(s[1] - t[1]),
+            free_neighbours,
+            free_cells,
+            theta_sjt,
+        }
+    }
+
+    /// The neighbour of `cell` in direction `dir` (the move must be allowed).
+    #[inline]
+    pub fn step(&self, cell: u32, dir: usize) -> u32 {
+        (cell as isize + self.offsets[dir]) as u32
+    }
+
+    /// The grid coordinate of `cell`.
+    pub fn coord(&self, cell: u32) -> GridCoord {
+        let i = cell as usize;
+        GridCoord::new(i % self.width, i / self.width)
+    }
+
+    /// The direction of the move `from → to` between neighbours.
+    pub fn direction(&self, from: u32, to: u32) -> Option<usize> {
+        let delta = to as isize - from as isize;
+        (0..8).find(|&d| self.offsets[d] == delta && self.allowed[from as usize] & (1 << d) != 0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use antnav_grid::CellState::{Free as F, Occupied as O};
+
+    #[test]
+    fn masks_follow_the_diagonal_rule_and_turn_classes_are_symmetric() {
+        // . #
+        // . .
+        let g = OccupancyGrid::from_rows_top_first(2, 2, 1.0, vec![F, O, F, F]).unwrap();
+        let (s, t) = (GridCoord::new(0, 0), GridCoord::new(1, 0));
+        let no_cut = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
+        // From (0,0): E and N only (NE is the occupied cell).
+        assert_eq!(no_cut.allowed[0], 0b0000_0101);
+        // From (1,0): N is occupied; NW passes the blocked corner (1,1): only without cutting.
+        assert_eq!(no_cut.allowed[1], 0b0001_0000);
+        let cut = Topology::new(&g, s, t, DiagonalRule::CornerCutting);
+        assert_eq!(cut.allowed[1], 0b0001_1000);
+        assert_eq!(no_cut.free_cells, 3);
+        assert_eq!(no_cut.free_neighbours[0], 2);
+        assert_eq!(no_cut.direction(0, 1), Some(0));
+        assert_eq!(no_cut.step(1, 4), 0);
+        assert_eq!(turn_class(0, 4), 4);
+        assert_eq!(turn_class(7, 1), 2);
+        assert_eq!(turn_class(1, 7), 2);
+        assert_eq!(turn_class(3, 3), 0);
+    }
+}
