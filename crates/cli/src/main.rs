@@ -7,6 +7,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod drive;
+mod maps;
+
+mod movingai;
+mod plan;
 
 /// antnav: IEACO global planning, tracking and simulation for mobile robots.
 #[derive(Debug, Parser)]
@@ -18,6 +22,12 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Plan on a map with one or more planners, once or over seeded runs.
+    Plan(plan::PlanArgs),
+    /// List the planner names `--planner` accepts.
+    Planners,
+    /// Check a planner against every scenario of a MovingAI `.scen` file.
+    Movingai(movingai::MovingAiArgs),
     /// Drive the simulated robot with a constant command and print the trajectory and energy.
     Drive(drive::DriveArgs),
 }
@@ -27,11 +37,23 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     let result = match &cli.command {
+        Command::Plan(args) => plan::run(args),
+        Command::Planners => {
+            for name in antnav_plan::registry::planner_names() {
+                println!("{name}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Drive(args) => drive::run(args),
+        Command::Movingai(args) => movingai::run(args),
     };
     match result {
         Ok(code) => code,
