@@ -137,8 +137,8 @@ mod tests {
         assert!((tolerance(5, 102.426) - 0.001).abs() < 1e-9);
         assert!((294.76450199f64 - 294.764).abs() <= tolerance(5, 294.764));
         assert!((294.766f64 - 294.764).abs() > tolerance(5, 294.764));
-        assert_eq!(tolerance(5, 3.41421), 1e-4);
-        assert_eq!(tolerance(8, 31.3137085), 1e-4);
+        assert!((tolerance(5, 3.41421) - 1e-4).abs() < 1e-12);
+        assert!((tolerance(8, 31.3137085) - 1e-4).abs() < 1e-12);
         assert!((tolerance(5, 1002.43) - 0.01).abs() < 1e-8);
     }
 }
