@@ -548,7 +548,9 @@ impl Loader<'_> {
                     .iter()
                     .map(|&[x, y]| Point2::new(x, y))
                     .collect();
-                crate::polygon::check_simple(&vertices_m)
+                // Triangulating checks that the polygon is simple and that the rasteriser
+                // will be able to use it.
+                crate::polygon::triangulate(&vertices_m)
                     .map_err(|m| self.field(v.span(), name("vertices_m"), m))?;
                 Ok(Shape::Polygon { vertices_m })
             }

@@ -94,9 +94,9 @@ fn a_circle_tangent_to_cells_occupies_them_when_closed_and_not_when_open() {
         );
         assert_eq!(open.get(c) == CellState::Occupied, d < 0.5, "{c:?} d {d}");
     }
-    // Inside: the 4x4 block around the centre less its four corners (whose nearest point is
-    // sqrt(2) * 0.25 = 0.354 away, inside) ... all 16 meet the disc; the 8 tangent squares
-    // (two per side) lie outside. 16 + 8 = 24.
+    // Open: the 4 x 4 cells around the centre (the farthest point of the nearest corner cell
+    // is sqrt(2) * 0.25 = 0.354 m away). Closed adds the 8 cells tangent to the circle, two on
+    // each side, whose nearest point is exactly 0.5 m away.
     assert_eq!(count_occupied(&open), 16);
     assert_eq!(count_occupied(&closed), 24);
 }
