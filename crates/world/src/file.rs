@@ -568,7 +568,7 @@ fn finite(loader: &Loader<'_>, v: &Spanned<f64>, field: &str) -> Result<f64, Wor
 }
 
 impl World {
-    /// Reads a world file (format in the [module docs](crate::file)). Relative map paths in
+    /// Reads a world file (format in the [module docs](mod@crate::file)). Relative map paths in
     /// it are resolved against the file's directory; errors name the file as `path` shows.
     pub fn from_file(path: &Path) -> Result<World, WorldError> {
         let file = path.display().to_string();

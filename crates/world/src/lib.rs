@@ -3,7 +3,7 @@
 //!
 //! - [`World`] holds every static obstacle (walls included) as a [`Shape`] in metres, so a
 //!   simulator can build colliders from the true shapes.
-//! - [`World::from_file`] reads the TOML world files of `worlds/` (format in [`file`]),
+//! - [`World::from_file`] reads the TOML world files of `worlds/` (format in [`mod@file`]),
 //!   including block worlds from 0/1 matrices and ROS map_server maps.
 //! - [`rasterise`] marks a cell occupied when a shape intersects its closed square (exact
 //!   parry2d tests); [`World::planning_grid`] adds the inflation by the robot radius.
