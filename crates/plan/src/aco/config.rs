@@ -22,14 +22,21 @@ pub enum BaseHeuristic {
 
 /// What θ of Eq. 12 measures (a reading choice; see `paper-notes.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+///
+/// The default is `heading-change`, chosen by the ablation `paper-notes.md` asks for: Table 4
+/// has turns fall from ACO-3 to ACO-4 (6 → 3). With `heading-change` they fall on every map of
+/// the `aco_table` bench; with `s-j-t` they rise several-fold, because `δ1 d_ij` (which prefers
+/// straight steps) against an angle that pulls towards the start–target line makes ants
+/// staircase along the line.
 pub enum TurnAngle {
     /// `s-j-t`: the turning angle of the broken line S → j → T at the candidate j,
-    /// `π − ∠SjT` (0 on the straight start–target segment). The paper's `angle_SiT` evaluated
-    /// at the candidate so that it can steer. The default.
-    #[default]
+    /// `π − ∠SjT` (0 on the straight start–target segment): the paper's `angle_SiT` evaluated
+    /// at the candidate so that it can steer.
     StartTarget,
     /// `heading-change`: the heading change between the ant's previous move and the move
-    /// i → j (0, π/4, …, π): a turn penalty.
+    /// i → j (0, π/4, …, π; 0 for the first move): a turn penalty ("penalize excessive
+    /// turning, promoting smoother paths", Sec. 4.4). The default.
+    #[default]
     HeadingChange,
 }
 
@@ -223,7 +230,7 @@ impl AcoConfig {
             adaptive_exponents: false,
             alpha_offset: 1.1,
             multi_objective_heuristic: false,
-            turn_angle: TurnAngle::StartTarget,
+            turn_angle: TurnAngle::HeadingChange,
             delta_rule: DeltaRule::Adaptive,
             delta1: 0.1,
             delta2: 0.9,
@@ -592,7 +599,7 @@ mod tests {
     fn every_listed_parameter_can_be_set() {
         let value = |name: &str| match name {
             "heuristic" => "inverse-step",
-            "turn-angle" => "heading-change",
+            "turn-angle" => "s-j-t",
             "delta-rule" => "fixed",
             "weight-cache" => "on-demand",
             "deposit" => "iteration-best",

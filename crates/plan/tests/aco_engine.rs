@@ -1,0 +1,272 @@
+//! The colony engine through the `Planner` interface: reproducibility across thread counts,
+//! statistics, observers, failures before and during the run.
+
+// Test helpers fail the test on bad fixtures.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+
+use antnav_grid::CellState::{Free as F, Occupied as O};
+use antnav_grid::io::matrix::read_matrix;
+use antnav_grid::numbering::coord_from_paper_number;
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+use antnav_plan::aco::{AcoConfig, AcoPlanner, PRESET_NAMES};
+use antnav_plan::metrics::{count_turns, path_length_m};
+use antnav_plan::{
+    IterationSnapshot, NoopObserver, PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner,
+};
+
+fn sim1() -> OccupancyGrid {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../worlds/sim1_traps_20x20.txt");
+    read_matrix(&path).expect("worlds/sim1_traps_20x20.txt")
+}
+
+fn corners(g: &OccupancyGrid) -> (GridCoord, GridCoord) {
+    let n = (g.width() * g.height()) as u64;
+    (
+        coord_from_paper_number(g.width(), g.height(), 1).unwrap(),
+        coord_from_paper_number(g.width(), g.height(), n).unwrap(),
+    )
+}
+
+fn small(preset: &str, extra: &[(&str, &str)]) -> AcoPlanner {
+    let mut o = vec![
+        ("ants".to_string(), "16".to_string()),
+        ("iterations".to_string(), "12".to_string()),
+    ];
+    o.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+    AcoPlanner::preset(preset, &o).unwrap()
+}
+
+fn in_pool(threads: usize, f: impl FnOnce() -> PlanOutcome + Send) -> PlanOutcome {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn one_and_two_threads_give_identical_outcomes() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
+        let request = PlanRequest::new(&g, s, t).with_diagonal(rule);
+        for preset in ["aco", "ieaco", "ieaco-r"] {
+            let planner = small(preset, &[]);
+            let run = || planner.plan(&request, 7, &mut NoopObserver).unwrap();
+            let one = in_pool(1, run);
+            let two = in_pool(2, run);
+            assert_eq!(one, two, "{preset} {rule}");
+            assert_eq!(one.stats.iterations.len(), 12);
+        }
+    }
+}
+
+#[test]
+fn table_and_on_demand_weights_are_bit_identical() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    for preset in ["aco-1", "aco-4", "ieaco"] {
+        let a = small(preset, &[("weight-cache", "table")]);
+        let b = small(preset, &[("weight-cache", "on-demand")]);
+        let oa = a.plan(&request, 3, &mut NoopObserver).unwrap();
+        let ob = b.plan(&request, 3, &mut NoopObserver).unwrap();
+        assert_eq!(oa, ob, "{preset}");
+    }
+}
+
+#[test]
+fn outcomes_are_valid_paths_with_consistent_statistics() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
+        let request = PlanRequest::new(&g, s, t).with_diagonal(rule);
+        for preset in PRESET_NAMES {
+            let planner = small(preset, &[]);
+            assert_eq!(planner.name(), *preset);
+            let o = planner.plan(&request, 11, &mut NoopObserver).unwrap();
+            assert_eq!(o.path.first(), Some(&s));
+            assert_eq!(o.path.last(), Some(&t));
+            for pair in o.path.windows(2) {
+                let (a, b) = (pair[0], pair[1]);
+                let m = antnav_grid::MOVES
+                    .iter()
+                    .find(|m| a.x as i64 + m.dx == b.x as i64 && a.y as i64 + m.dy == b.y as i64)
+                    .expect("consecutive cells are neighbours");
+                assert!(
+                    g.can_step(a, *m, rule),
+                    "{preset}: illegal step {a:?}->{b:?}"
+                );
+            }
+            assert!((o.length_m - path_length_m(&o.path, 1.0)).abs() < 1e-9);
+            assert_eq!(o.turns, count_turns(&o.path));
+            let st = &o.stats;
+            assert_eq!(st.ants_total, 16 * 12);
+            // With the automatic step cap every ant backs out of every dead end and arrives.
+            assert_eq!(st.ants_failed, 0);
+            let mut previous = f64::INFINITY;
+            for (k, it) in st.iterations.iter().enumerate() {
+                assert_eq!(it.iteration, k + 1);
+                assert_eq!(it.success_rate, 1.0);
+                let (b, m, w) = (
+                    it.best_length_m.unwrap(),
+                    it.mean_length_m.unwrap(),
+                    it.worst_length_m.unwrap(),
+                );
+                assert!(b <= m + 1e-9 && m <= w + 1e-9);
+                let bsf = it.best_so_far_length_m.unwrap();
+                if preset != &"ieaco-r" {
+                    assert!(bsf <= previous && bsf <= b);
+                }
+                previous = bsf;
+            }
+            let c = st.convergence.unwrap();
+            let first = c.best_so_far_reached.unwrap();
+            assert!((1..=12).contains(&first));
+            if let Some(settled) = c.iteration_best_settled {
+                assert!((1..=12).contains(&settled));
+            }
+            assert_eq!(previous, o.length_m);
+        }
+    }
+}
+
+#[derive(Default)]
+struct Recorder {
+    snapshots: usize,
+    pheromone_len: Option<usize>,
+    best: Vec<f64>,
+}
+
+impl PlanObserver for Recorder {
+    fn on_iteration(&mut self, s: &IterationSnapshot<'_>) {
+        self.snapshots += 1;
+        self.pheromone_len = s.pheromone_per_cell.map(<[f64]>::len);
+        assert!(s.iteration_best_path.is_some() && s.best_path.is_some());
+        if let Some(p) = s.pheromone_per_cell {
+            assert!(p.iter().all(|x| x.is_finite() && *x >= 0.0));
+        }
+        self.best.push(s.stats.best_so_far_length_m.unwrap());
+    }
+}
+
+#[test]
+fn the_observer_sees_every_iteration_with_the_pheromone_field() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let mut rec = Recorder::default();
+    let o = small("ieaco", &[])
+        .plan(&PlanRequest::new(&g, s, t), 1, &mut rec)
+        .unwrap();
+    assert_eq!(rec.snapshots, 12);
+    assert_eq!(rec.pheromone_len, Some(400));
+    assert_eq!(rec.best.last().copied(), Some(o.length_m));
+}
+
+struct Counting(usize);
+
+impl PlanObserver for Counting {
+    fn on_iteration(&mut self, _: &IterationSnapshot<'_>) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn an_unreachable_goal_is_no_path_before_any_ant_is_released() {
+    // S | T with a full wall between.
+    #[rustfmt::skip]
+    let g = OccupancyGrid::from_rows_top_first(3, 2, 1.0, vec![
+        F, O, F,
+        F, O, F,
+    ])
+    .unwrap();
+    let mut counting = Counting(0);
+    let err = AcoPlanner::preset("ieaco", &[])
+        .unwrap()
+        .plan(
+            &PlanRequest::new(&g, GridCoord::new(0, 0), GridCoord::new(2, 1)),
+            0,
+            &mut counting,
+        )
+        .unwrap_err();
+    assert!(matches!(err, PlanError::NoPath { .. }), "{err}");
+    assert_eq!(counting.0, 0);
+    // Only a corner-cutting diagonal joins these two cells.
+    #[rustfmt::skip]
+    let corner = OccupancyGrid::from_rows_top_first(2, 2, 1.0, vec![
+        O, F,
+        F, O,
+    ])
+    .unwrap();
+    let req = PlanRequest::new(&corner, GridCoord::new(0, 0), GridCoord::new(1, 1));
+    let planner = AcoPlanner::preset("aco", &[]).unwrap();
+    assert!(matches!(
+        planner.plan(&req, 0, &mut NoopObserver),
+        Err(PlanError::NoPath { .. })
+    ));
+    let o = planner
+        .plan(
+            &req.with_diagonal(DiagonalRule::CornerCutting),
+            0,
+            &mut NoopObserver,
+        )
+        .unwrap();
+    assert_eq!(o.path.len(), 2);
+}
+
+#[test]
+fn ants_stopped_by_the_step_cap_fail_and_are_counted() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    // The goal is at least 19 moves away: a cap of 10 stops every ant.
+    let err = small("ieaco", &[("max-steps", "10")])
+        .plan(&PlanRequest::new(&g, s, t), 0, &mut NoopObserver)
+        .unwrap_err();
+    assert_eq!(
+        err,
+        PlanError::NoAntSucceeded {
+            iterations: 12,
+            ants_failed: 16 * 12
+        }
+    );
+    // A tighter cap than the dead ends of the traps need lets some ants through and fails
+    // others.
+    let o = small("aco", &[("max-steps", "60")])
+        .plan(&PlanRequest::new(&g, s, t), 0, &mut NoopObserver)
+        .unwrap();
+    assert!(o.stats.ants_failed > 0 && o.stats.ants_failed < o.stats.ants_total);
+    let it = &o.stats.iterations;
+    assert!(it.iter().any(|i| i.success_rate < 1.0));
+}
+
+#[test]
+fn invalid_configurations_are_rejected_before_planning() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let mut c = AcoConfig::ieaco();
+    c.ants = 0;
+    assert!(matches!(
+        AcoPlanner::new("ieaco", c.clone()),
+        Err(PlanError::InvalidParameter { name: "ants", .. })
+    ));
+    let err = AcoPlanner::preset("ieaco", &[("rho".into(), "1.5".into())]).unwrap_err();
+    assert!(err.to_string().contains("rho"), "{err}");
+    let err = AcoPlanner::preset("ieac0", &[]).unwrap_err();
+    assert!(err.to_string().contains("ieaco-r"), "{err}");
+    let _ = PlanRequest::new(&g, s, t);
+}
+
+#[test]
+fn seeds_change_the_walks_and_repeat_exactly() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let req = PlanRequest::new(&g, s, t);
+    let p = small("aco", &[]);
+    let a = p.plan(&req, 1, &mut NoopObserver).unwrap();
+    let b = p.plan(&req, 1, &mut NoopObserver).unwrap();
+    let c = p.plan(&req, 2, &mut NoopObserver).unwrap();
+    assert_eq!(a, b);
+    assert_ne!(a.stats, c.stats);
+}

@@ -1,0 +1,173 @@
+//! Our unit-grid maps in `worlds/`: each header's start and goal cells (Eq. 1 numbering) and
+//! its Dijkstra optimum under both diagonal rules are re-computed, so they cannot drift; and a
+//! cheap form of the IEACO acceptance check on one map.
+
+// Test helpers fail the test on bad fixtures.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+
+use antnav_grid::io::matrix::read_matrix;
+use antnav_grid::numbering::coord_from_paper_number;
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+use antnav_plan::aco::AcoPlanner;
+use antnav_plan::{Dijkstra, NoopObserver, PlanRequest, Planner};
+
+/// Map, size, start cell, goal cell.
+const MAPS: &[(&str, usize, u64, u64)] = &[
+    ("sim1_traps_20x20.txt", 20, 1, 400),
+    ("sim2_simple_20x20.txt", 20, 1, 400),
+    ("sim2_complex_20x20.txt", 20, 1, 400),
+    ("sim3_30x30.txt", 30, 1, 900),
+    ("sim4_20x20.txt", 20, 381, 20),
+];
+
+fn worlds() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../worlds")
+}
+
+fn header_value(text: &str, key: &str) -> Option<String> {
+    text.lines()
+        .filter_map(|l| l.strip_prefix('#'))
+        .find_map(|l| Some(l.trim().strip_prefix(key)?.trim().to_string()))
+}
+
+struct Map {
+    grid: OccupancyGrid,
+    start: GridCoord,
+    goal: GridCoord,
+    optimum_no_cut: f64,
+    optimum_cut: f64,
+}
+
+fn load(path: &Path) -> Map {
+    let text = std::fs::read_to_string(path).unwrap();
+    let grid = read_matrix(path).unwrap();
+    let num = |k: &str| -> u64 {
+        header_value(&text, k)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{}: header `{k}`", path.display()))
+    };
+    let real = |k: &str| -> f64 {
+        header_value(&text, k)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{}: header `{k}`", path.display()))
+    };
+    let (w, h) = (grid.width(), grid.height());
+    Map {
+        start: coord_from_paper_number(w, h, num("start-cell:")).unwrap(),
+        goal: coord_from_paper_number(w, h, num("goal-cell:")).unwrap(),
+        optimum_no_cut: real("optimum no-corner-cutting:"),
+        optimum_cut: real("optimum corner-cutting:"),
+        grid,
+    }
+}
+
+fn dijkstra(m: &Map, rule: DiagonalRule) -> f64 {
+    Dijkstra::new()
+        .plan(
+            &PlanRequest::new(&m.grid, m.start, m.goal).with_diagonal(rule),
+            0,
+            &mut NoopObserver,
+        )
+        .unwrap()
+        .length_m
+}
+
+#[test]
+fn headers_match_the_map_and_our_dijkstra() {
+    for &(name, size, start, goal) in MAPS {
+        let path = worlds().join(name);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("# antnav unit-grid map (ours): Simulation "),
+            "{name}"
+        );
+        let m = load(&path);
+        assert_eq!((m.grid.width(), m.grid.height()), (size, size), "{name}");
+        assert_eq!(
+            m.start,
+            coord_from_paper_number(size, size, start).unwrap(),
+            "{name}"
+        );
+        assert_eq!(
+            m.goal,
+            coord_from_paper_number(size, size, goal).unwrap(),
+            "{name}"
+        );
+        let no_cut = dijkstra(&m, DiagonalRule::NoCornerCutting);
+        let cut = dijkstra(&m, DiagonalRule::CornerCutting);
+        // Headers print six decimals.
+        assert!((no_cut - m.optimum_no_cut).abs() < 5e-7, "{name}: {no_cut}");
+        assert!((cut - m.optimum_cut).abs() < 5e-7, "{name}: {cut}");
+        // The traps make every map longer than its open-grid diagonal.
+        let open = (size - 1) as f64 * std::f64::consts::SQRT_2;
+        assert!(cut > open + 1.0, "{name}: {cut} vs {open}");
+    }
+}
+
+/// A walk that always steps to the free, unvisited neighbour nearest the goal (no backtracking)
+/// must get stuck on the trap map: that is what the traps are for.
+#[test]
+fn a_greedy_walk_is_caught_in_the_trap_map() {
+    let m = load(&worlds().join("sim1_traps_20x20.txt"));
+    for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
+        let mut cur = m.start;
+        let mut seen = vec![cur];
+        let d = |c: GridCoord| (c.x as f64 - m.goal.x as f64).hypot(c.y as f64 - m.goal.y as f64);
+        let stuck = loop {
+            if cur == m.goal {
+                break false;
+            }
+            let next = m
+                .grid
+                .neighbours(cur, rule)
+                .map(|(n, _)| n)
+                .filter(|n| !seen.contains(n))
+                .min_by(|a, b| d(*a).total_cmp(&d(*b)));
+            match next {
+                Some(n) if d(n) < d(cur) => {
+                    seen.push(n);
+                    cur = n;
+                }
+                _ => break true,
+            }
+        };
+        assert!(stuck, "{rule}: the greedy walk reached the goal");
+    }
+}
+
+/// A cheap slice of the acceptance table (the full one is `cargo bench --bench aco_table`):
+/// with the paper's M = 50 and K = 100, classic ACO reaches the optimum of the simple map under
+/// both rules, while the greedy transition of Eq. 8 alone (`aco-2`) is caught by the traps of
+/// the trap map and ends far above the optimum.
+#[test]
+fn the_trap_map_separates_greedy_from_roulette_transitions() {
+    let simple = load(&worlds().join("sim2_simple_20x20.txt"));
+    for (rule, optimum) in [
+        (DiagonalRule::NoCornerCutting, simple.optimum_no_cut),
+        (DiagonalRule::CornerCutting, simple.optimum_cut),
+    ] {
+        let req = PlanRequest::new(&simple.grid, simple.start, simple.goal).with_diagonal(rule);
+        let o = AcoPlanner::preset("aco", &[])
+            .unwrap()
+            .plan(&req, 0, &mut NoopObserver)
+            .unwrap();
+        assert!(
+            (o.length_m - optimum).abs() < 5e-7,
+            "{rule}: {}",
+            o.length_m
+        );
+    }
+    let traps = load(&worlds().join("sim1_traps_20x20.txt"));
+    let req = PlanRequest::new(&traps.grid, traps.start, traps.goal);
+    let greedy = AcoPlanner::preset("aco-2", &[])
+        .unwrap()
+        .plan(&req, 0, &mut NoopObserver)
+        .unwrap();
+    assert!(
+        greedy.length_m > traps.optimum_no_cut + 5.0,
+        "{}",
+        greedy.length_m
+    );
+}
