@@ -134,3 +134,59 @@ fn ros_map_world_gives_back_its_pixels() {
         assert_eq!(g.cells()[i], expected, "cell {:?}", map.coord(i));
     }
 }
+
+/// The `# start-cell: N` / `# goal-cell: N` header values of a unit-grid map (paper Eq. 1
+/// numbers).
+fn header_cell(text: &str, key: &str) -> u64 {
+    text.lines()
+        .find_map(|l| l.strip_prefix(&format!("# {key}:")))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no `# {key}:` header"))
+}
+
+#[test]
+fn block_worlds_are_their_unit_grids_in_0p5m_blocks() {
+    use antnav_grid::numbering::coord_from_paper_number;
+    for (toml, txt) in [
+        ("sim1_traps_blocks.toml", "sim1_traps_20x20.txt"),
+        ("sim2_simple_blocks.toml", "sim2_simple_20x20.txt"),
+        ("sim2_complex_blocks.toml", "sim2_complex_20x20.txt"),
+        ("sim3_blocks.toml", "sim3_30x30.txt"),
+        ("sim4_blocks.toml", "sim4_20x20.txt"),
+    ] {
+        let w = load(toml);
+        let txt_path = worlds_dir().join(txt);
+        let matrix = antnav_grid::io::matrix::read_matrix(&txt_path).unwrap();
+        let n = matrix.width();
+        assert_eq!(
+            w.obstacles.len(),
+            4 + antnav_world::merge_obstacle_cells(&matrix).len(),
+            "{toml}"
+        );
+        // Open contact at 0.05 m: 10 x 10 cells per block, 2 cells of wall around.
+        let g = rasterise_with(&w, 0.05, Contact::Open).unwrap();
+        assert_eq!((g.width(), g.height()), (10 * n + 4, 10 * n + 4), "{toml}");
+        for i in 0..g.len() {
+            let c = g.coord(i);
+            let inside = (2..10 * n + 2).contains(&c.x) && (2..10 * n + 2).contains(&c.y);
+            let expected = if inside {
+                matrix.get(antnav_grid::GridCoord::new((c.x - 2) / 10, (c.y - 2) / 10))
+            } else {
+                CellState::Occupied
+            };
+            assert_eq!(g.cells()[i], expected, "{toml}: cell {c:?}");
+        }
+        // The Burger gets from the start block to the goal block on the planning grid.
+        let text = std::fs::read_to_string(&txt_path).unwrap();
+        let planning = w.planning_grid(BURGER_RADIUS_M).unwrap();
+        let centre = |number: u64| {
+            let c = coord_from_paper_number(n, n, number).unwrap();
+            (c.x as f64 * 0.5 + 0.25, c.y as f64 * 0.5 + 0.25)
+        };
+        let (s, t) = (
+            centre(header_cell(&text, "start-cell")),
+            centre(header_cell(&text, "goal-cell")),
+        );
+        assert!(reachable(&planning, s, t), "{toml}: {s:?} -> {t:?}");
+    }
+}
