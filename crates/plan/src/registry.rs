@@ -7,7 +7,9 @@ use crate::search::{AStar, Dijkstra};
 use crate::{PlanError, Planner};
 
 /// Every name [`make_planner`] accepts, in the order reports list them.
-const PLANNER_NAMES: &[&str] = &["astar", "dijkstra"];
+const PLANNER_NAMES: &[&str] = &[
+    "astar", "dijkstra", "aco", "aco-1", "aco-2", "aco-3", "aco-4", "ieaco", "ieaco-r",
+];
 
 /// The names [`make_planner`] accepts.
 pub fn planner_names() -> Vec<&'static str> {
@@ -30,6 +32,9 @@ pub fn make_planner(
         "dijkstra" => {
             reject_overrides(name, overrides)?;
             Ok(Box::new(Dijkstra::new()))
+        }
+        preset if crate::aco::PRESET_NAMES.contains(&preset) => {
+            Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
         other => Err(PlanError::InvalidParameter {
             name: "planner",

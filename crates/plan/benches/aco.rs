@@ -1,0 +1,144 @@
+//! Benchmarks of the colony engine (`cargo bench -p antnav-plan --bench aco`).
+//!
+//! 1. Criterion: one full IEACO run (M = 50, K = 100, default parameters) on the 20×20 trap
+//!    map (`worlds/sim1_traps_20x20.txt`, cell 1 → 400) and on the 30×30 map
+//!    (`worlds/sim3_30x30.txt`, cell 1 → 900), single-threaded (inside a 1-thread rayon pool),
+//!    no corner cutting. Targets: ≤ 5 ms and ≤ 15 ms (median).
+//! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
+//!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
+//!    (the last ten lines of the `.scen`), IEACO with M = 50, K = 100 and a step cap of
+//!    `max-steps = 4 × the scenario's optimal length` (a wandering ant on a 262 144-cell map
+//!    would otherwise walk up to twice the free cells), two threads. It prints the median gap to
+//!    the optimal length and the median time per plan (targets: ≤ 5 % at ≤ 2 s per plan).
+//!    Skipped with a note when the folder is absent. `ACO_BENCH_SKIP_MOVINGAI=1` skips it.
+
+// A benchmark fails loudly on missing fixtures.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use antnav_grid::io::matrix::read_matrix;
+use antnav_grid::io::movingai::{read_map, read_scen};
+use antnav_grid::numbering::coord_from_paper_number;
+use antnav_grid::{DiagonalRule, OccupancyGrid};
+use antnav_plan::aco::AcoPlanner;
+use antnav_plan::{NoopObserver, PlanRequest, Planner};
+use criterion::Criterion;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn unit_map(name: &str) -> OccupancyGrid {
+    read_matrix(&root().join("worlds").join(name)).expect("map in worlds/")
+}
+
+fn colonies(c: &mut Criterion) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let planner = AcoPlanner::preset("ieaco", &[]).unwrap();
+    let mut group = c.benchmark_group("ieaco_m50_k100_1thread");
+    group.sample_size(20);
+    group.measurement_time(Duration::from_secs(4));
+    for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {
+        let grid = unit_map(name);
+        let start = coord_from_paper_number(size, size, 1).unwrap();
+        let goal = coord_from_paper_number(size, size, (size * size) as u64).unwrap();
+        let request = PlanRequest::new(&grid, start, goal);
+        let mut seed = 0u64;
+        group.bench_function(name.trim_end_matches(".txt"), |b| {
+            b.iter(|| {
+                seed += 1;
+                pool.install(|| planner.plan(&request, seed, &mut NoopObserver).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn movingai(folder: &Path) {
+    println!(
+        "\nIEACO on 512x512 MovingAI maps (M = 50, K = 100, max-steps = 4 x optimum, 2 threads)"
+    );
+    println!(
+        "{:<20} {:>8} {:>10} {:>10} {:>8} {:>9}",
+        "map", "bucket", "optimum", "ieaco", "gap %", "time s"
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let (mut all_gaps, mut all_times) = (Vec::new(), Vec::new());
+    for map in ["random512-10-0.map", "8room_000.map", "maze512-32-9.map"] {
+        let grid = read_map(&folder.join(map)).unwrap();
+        let scen = read_scen(&folder.join(format!("{map}.scen"))).unwrap();
+        let (mut gaps, mut times) = (Vec::new(), Vec::new());
+        for s in scen.iter().rev().take(10) {
+            let cap = (4.0 * s.optimal_length).ceil() as usize;
+            let planner =
+                AcoPlanner::preset("ieaco", &[("max-steps".into(), cap.to_string())]).unwrap();
+            let request = PlanRequest::new(&grid, s.start, s.goal)
+                .with_diagonal(DiagonalRule::NoCornerCutting);
+            let t = Instant::now();
+            let result = pool.install(|| planner.plan(&request, 1, &mut NoopObserver));
+            let secs = t.elapsed().as_secs_f64();
+            let (shown, gap) = match &result {
+                Ok(o) => (
+                    format!("{:.2}", o.length_m),
+                    100.0 * (o.length_m - s.optimal_length) / s.optimal_length,
+                ),
+                Err(e) => (format!("fail: {e}"), f64::INFINITY),
+            };
+            println!(
+                "{:<20} {:>8} {:>10.2} {:>10} {:>8.2} {:>9.3}",
+                map, s.bucket, s.optimal_length, shown, gap, secs
+            );
+            gaps.push(gap);
+            times.push(secs);
+        }
+        all_gaps.extend_from_slice(&gaps);
+        all_times.extend_from_slice(&times);
+        println!(
+            "{:<20} median gap {:.2} %, median time {:.3} s per plan",
+            map,
+            median(&mut gaps),
+            median(&mut times)
+        );
+    }
+    println!(
+        "all three maps: median gap {:.2} %, median time {:.3} s per plan",
+        median(&mut all_gaps),
+        median(&mut all_times)
+    );
+}
+
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    colonies(&mut c);
+    c.final_summary();
+    let folder = root().join("../shared/bench-data/movingai");
+    if std::env::var_os("ACO_BENCH_SKIP_MOVINGAI").is_some() {
+        return;
+    }
+    if folder.is_dir() {
+        movingai(&folder);
+    } else {
+        println!(
+            "note: {} not found; MovingAI report skipped",
+            folder.display()
+        );
+    }
+}
