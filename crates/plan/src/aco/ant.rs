@@ -11,15 +11,22 @@
 //! counts towards the step cap; an ant that reaches the cap, or backs out of S, fails. A path
 //! built this way never repeats a cell.
 //!
+//! **Weights.** A move's weight `τ^α η^β` is handled as its logarithm, the score
+//! `α ln τ + β ln η`: the argmax of Eq. 8 compares scores, and the roulette of Eq. 2 draws with
+//! weights `exp(score − max score)` (the same probabilities; no underflow). `ln η` is memoised
+//! per iteration and (cell, variant) on small maps, computed at each step on large ones.
+//!
 //! **Randomness.** Each ant draws from its own stream (see `engine`), one 32-bit word for ε and
 //! one for the roulette, so its walk does not depend on other ants or on threads.
+
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rand::Rng;
 use rand::rngs::ChaCha8Rng;
 
 use super::config::{BaseHeuristic, DeltaRule, TurnAngle};
 use super::pheromone::PheromoneField;
-use super::schedule::delta2_at;
+use super::schedule::delta2_from_factor;
 use super::topology::{Topology, is_diagonal, turn_class};
 
 /// The heuristic of this plan (Eq. 3 or Eq. 12–13).
@@ -53,23 +60,6 @@ impl EtaModel {
         }
     }
 
-    /// Number of heuristic variants per target cell: which of (diagonal step, turn class) the
-    /// heuristic depends on.
-    fn variants(&self) -> usize {
-        match self {
-            EtaModel::InverseGoal => 1,
-            EtaModel::InverseStep => 2,
-            EtaModel::MultiObjective {
-                turn: TurnAngle::StartTarget,
-                ..
-            } => 2,
-            EtaModel::MultiObjective {
-                turn: TurnAngle::HeadingChange,
-                ..
-            } => 10,
-        }
-    }
-
     /// The variant index of a move in `dir` after a move in `previous`.
     #[inline]
     fn variant(&self, dir: usize, previous: Option<usize>) -> usize {
@@ -98,21 +88,14 @@ pub(crate) struct Transition<'a> {
     /// β(k).
     beta: f64,
     eta: EtaModel,
-    variants: usize,
     /// ε0(k) as a threshold on a 32-bit draw, when the ε-greedy rule is on.
     epsilon0_u32: Option<u64>,
-    k: f64,
-    big_k: f64,
-    tables: Option<Tables>,
+    /// `e^((k − K)/K)` of Eq. 13.
+    delta2_factor: f64,
+    /// `ln η` per (cell, variant), filled lazily (`table` mode).
+    ln_eta_memo: Option<&'a EtaMemo>,
     /// Step cap of one ant.
     pub max_steps: u64,
-}
-
-/// Per-iteration weight tables (`table` mode): `τ^α` per edge and `η^β` per (cell, variant).
-#[derive(Debug)]
-struct Tables {
-    tau_alpha: Vec<f64>,
-    eta_beta: Vec<f64>,
 }
 
 /// The result of one walk.
@@ -124,6 +107,8 @@ pub(crate) struct AntWalk {
     pub straight: u32,
     /// Diagonal moves of the path.
     pub diagonal: u32,
+    /// The directions of the path's moves (`MOVES` indices), one per move.
+    pub dirs: Vec<u8>,
     /// Moves and steps back taken.
     pub steps: u64,
 }
@@ -172,6 +157,37 @@ impl AntScratch {
     }
 }
 
+/// A per-iteration memo of `ln η` per (cell, variant), shared by the ants of an iteration.
+///
+/// Entries hold the bits of an `f64`, NaN meaning "not computed yet". Any ant may fill an entry,
+/// and every ant computes the same value for it, so which ant (or thread) fills it first cannot
+/// change a result: the memo only saves the logarithms of cells no ant visits.
+#[derive(Debug)]
+pub(crate) struct EtaMemo {
+    bits: Vec<AtomicU64>,
+}
+
+impl EtaMemo {
+    /// A memo for `cells` cells with `variants` entries each (the most any model needs).
+    pub fn new(cells: usize) -> Self {
+        Self {
+            bits: (0..cells * MAX_VARIANTS)
+                .map(|_| AtomicU64::new(f64::NAN.to_bits()))
+                .collect(),
+        }
+    }
+
+    /// Forgets every entry (the heuristic changes with k).
+    pub fn clear(&mut self) {
+        for b in &mut self.bits {
+            *b.get_mut() = f64::NAN.to_bits();
+        }
+    }
+}
+
+/// The most heuristic variants per cell (`heading-change`: 2 step lengths × 5 turn classes).
+const MAX_VARIANTS: usize = 10;
+
 impl<'a> Transition<'a> {
     /// The weights of iteration `k` of `big_k`, with `epsilon0` for the ε-greedy rule.
     #[allow(clippy::too_many_arguments)]
@@ -185,64 +201,23 @@ impl<'a> Transition<'a> {
         k: f64,
         big_k: f64,
         max_steps: u64,
-        build_tables: bool,
+        memo: Option<&'a EtaMemo>,
     ) -> Self {
-        let mut t = Self {
+        Self {
             topo,
             field,
             alpha,
             beta,
             eta,
-            variants: eta.variants(),
             epsilon0_u32: epsilon0.map(|e| (e * 4_294_967_296.0) as u64),
-            k,
-            big_k,
-            tables: None,
+            delta2_factor: super::schedule::delta2_factor(k, big_k),
+            ln_eta_memo: memo,
             max_steps,
-        };
-        if build_tables {
-            t.tables = Some(t.build_tables());
-        }
-        t
-    }
-
-    fn build_tables(&self) -> Tables {
-        let topo = self.topo;
-        let mut tau_alpha = vec![0.0; topo.cells * 8];
-        let mut eta_beta = vec![0.0; topo.cells * self.variants];
-        for i in 0..topo.cells {
-            let mask = topo.allowed[i];
-            if mask == 0 {
-                continue;
-            }
-            for d in 0..8 {
-                if mask & (1 << d) != 0 {
-                    tau_alpha[i * 8 + d] = self.tau_alpha(i * 8 + d);
-                }
-            }
-            for v in 0..self.variants {
-                eta_beta[i * self.variants + v] = self.eta_beta(i, v & 1 == 1, v >> 1);
-            }
-        }
-        Tables {
-            tau_alpha,
-            eta_beta,
         }
     }
 
-    /// `τ^α` of edge `e`.
-    #[inline]
-    fn tau_alpha(&self, e: usize) -> f64 {
-        (self.alpha * self.field.ln_tau(e)).exp()
-    }
-
-    /// `η^β` of a move onto `j` (diagonal or not, after a turn of `class`·π/4).
-    #[inline]
-    fn eta_beta(&self, j: usize, diagonal: bool, class: usize) -> f64 {
-        (self.beta * self.ln_eta(j, diagonal, class)).exp()
-    }
-
-    /// `ln η` (Eq. 3 or Eq. 12–13) of a move onto `j`. Never called with j = T.
+    /// `ln η` (Eq. 3 or Eq. 12–13) of a move onto `j` (diagonal or not, after a turn of
+    /// `class`·π/4). Never called with j = T.
     #[inline]
     fn ln_eta(&self, j: usize, diagonal: bool, class: usize) -> f64 {
         let step = if diagonal {
@@ -263,7 +238,7 @@ impl<'a> Transition<'a> {
             } => {
                 let (d1, d2) = match delta {
                     DeltaRule::Adaptive => {
-                        let d2 = delta2_at(self.k, self.big_k, self.topo.d_st, d_jt);
+                        let d2 = delta2_from_factor(self.delta2_factor, self.topo.d_st, d_jt);
                         (1.0 - d2, d2)
                     }
                     DeltaRule::Fixed => (delta1, delta2),
@@ -277,14 +252,25 @@ impl<'a> Transition<'a> {
         }
     }
 
-    /// The weight `τ^α η^β` of the move `cell → j` in `dir` after a move in `previous`.
+    /// The score `α ln τ + β ln η` of the move `cell → j` in `dir` after a move in `previous`.
     #[inline]
-    fn weight(&self, cell: usize, dir: usize, j: usize, previous: Option<usize>) -> f64 {
+    fn score(&self, cell: usize, dir: usize, j: usize, previous: Option<usize>) -> f64 {
         let v = self.eta.variant(dir, previous);
-        match &self.tables {
-            Some(t) => t.tau_alpha[cell * 8 + dir] * t.eta_beta[j * self.variants + v],
-            None => self.tau_alpha(cell * 8 + dir) * self.eta_beta(j, is_diagonal(dir), v >> 1),
-        }
+        let ln_eta = match self.ln_eta_memo {
+            Some(memo) => {
+                let slot = &memo.bits[j * MAX_VARIANTS + v];
+                let cached = f64::from_bits(slot.load(Ordering::Relaxed));
+                if cached.is_nan() {
+                    let x = self.ln_eta(j, is_diagonal(dir), v >> 1);
+                    slot.store(x.to_bits(), Ordering::Relaxed);
+                    x
+                } else {
+                    cached
+                }
+            }
+            None => self.ln_eta(j, is_diagonal(dir), v >> 1),
+        };
+        self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta
     }
 
     /// One ant's walk from S (see the module docs).
@@ -300,6 +286,7 @@ impl<'a> Transition<'a> {
             cells: Vec::new(),
             straight: 0,
             diagonal: 0,
+            dirs: Vec::new(),
             steps,
         };
         while cur != goal {
@@ -310,9 +297,9 @@ impl<'a> Transition<'a> {
             let mask = topo.allowed[ci];
             let previous = s.dirs.last().map(|&d| d as usize);
             let mut cand_dir = [0u8; 8];
-            let mut cand_w = [0.0f64; 8];
+            let mut cand_s = [0.0f64; 8];
             let mut n = 0usize;
-            let mut total = 0.0;
+            let mut best = 0usize;
             let mut to_goal = None;
             for d in 0..8 {
                 if mask & (1 << d) == 0 {
@@ -326,10 +313,13 @@ impl<'a> Transition<'a> {
                 if s.mark[j as usize] == token {
                     continue;
                 }
-                let w = self.weight(ci, d, j as usize, previous);
+                let score = self.score(ci, d, j as usize, previous);
                 cand_dir[n] = d as u8;
-                cand_w[n] = w;
-                total += w;
+                cand_s[n] = score;
+                // Ties go to the first candidate (the order of `MOVES`).
+                if score > cand_s[best] {
+                    best = n;
+                }
                 n += 1;
             }
             steps += 1;
@@ -352,9 +342,16 @@ impl<'a> Transition<'a> {
                     None => false,
                 };
                 let pick = if greedy {
-                    argmax(&cand_w[..n])
+                    best
                 } else {
-                    roulette(&cand_w[..n], total, rng.next_u32())
+                    let top = cand_s[best];
+                    let mut w = [0.0f64; 8];
+                    let mut total = 0.0;
+                    for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
+                        *wi = (si - top).exp();
+                        total += *wi;
+                    }
+                    roulette(&w[..n], total, rng.next_u32())
                 };
                 cand_dir[pick] as usize
             };
@@ -368,21 +365,10 @@ impl<'a> Transition<'a> {
             cells: s.path.clone(),
             straight: s.dirs.len() as u32 - diagonal,
             diagonal,
+            dirs: s.dirs.clone(),
             steps,
         }
     }
-}
-
-/// The index of the largest weight; ties go to the first (the order of `MOVES`).
-#[inline]
-fn argmax(w: &[f64]) -> usize {
-    let mut best = 0;
-    for (i, &x) in w.iter().enumerate().skip(1) {
-        if x > w[best] {
-            best = i;
-        }
-    }
-    best
 }
 
 /// The roulette of Eq. 2: index i with probability `w_i / Σ w`, from a uniform 32-bit draw.
@@ -413,10 +399,8 @@ mod tests {
     use rand::SeedableRng;
 
     #[test]
-    fn roulette_and_argmax_pick_by_weight() {
+    fn the_roulette_picks_by_weight() {
         let w = [1.0, 3.0, 0.0, 4.0];
-        assert_eq!(argmax(&w), 3);
-        assert_eq!(argmax(&[2.0, 2.0]), 0);
         let at = |u: f64| roulette(&w, 8.0, (u * 4_294_967_296.0) as u32);
         assert_eq!(at(0.0), 0);
         assert_eq!(at(0.124), 0);
@@ -448,6 +432,7 @@ mod tests {
         let (s, t) = (GridCoord::new(0, 3), GridCoord::new(3, 0));
         let topo = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
         let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
         let tr = Transition::new(
             &topo,
             &field,
@@ -458,7 +443,7 @@ mod tests {
             1.0,
             10.0,
             1000,
-            true,
+            Some(&memo),
         );
         let mut scratch = AntScratch::new(topo.cells);
         for seed in 0..50 {
@@ -486,7 +471,7 @@ mod tests {
             1.0,
             10.0,
             3,
-            false,
+            None,
         );
         let walk = capped.walk(&mut ChaCha8Rng::seed_from_u64(1), &mut scratch);
         assert!(!walk.succeeded());

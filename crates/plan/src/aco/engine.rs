@@ -23,7 +23,7 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
-use super::ant::{AntScratch, AntWalk, EtaModel, Transition};
+use super::ant::{AntScratch, AntWalk, EtaMemo, EtaModel, Transition};
 use super::config::{AcoConfig, DepositRule, WeightCache};
 use super::pheromone::PheromoneField;
 use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds};
@@ -54,6 +54,7 @@ enum Ranking<'a> {
 /// The best path so far.
 struct Best {
     cells: Vec<u32>,
+    dirs: Vec<u8>,
     key: f64,
     length_cells: f64,
 }
@@ -90,11 +91,12 @@ pub(crate) fn run(
     } else {
         Ranking::Length
     };
-    let build_tables = match config.weight_cache {
+    let memoise = match config.weight_cache {
         WeightCache::Auto => topo.cells <= WeightCache::TABLE_MAX_CELLS,
         WeightCache::Table => true,
         WeightCache::OnDemand => false,
     };
+    let mut memo = memoise.then(|| EtaMemo::new(topo.cells));
     let max_steps = config
         .max_steps
         .map_or(2 * topo.free_cells as u64, |s| s as u64);
@@ -127,6 +129,9 @@ pub(crate) fn run(
         let eps0 = config
             .epsilon_greedy
             .then(|| epsilon0(kk, kf, config.epsilon_peak, config.epsilon_centre));
+        if let Some(m) = memo.as_mut() {
+            m.clear();
+        }
         let walks: Vec<AntWalk> = {
             let transition = Transition::new(
                 &topo,
@@ -138,7 +143,7 @@ pub(crate) fn run(
                 kk,
                 kf,
                 max_steps,
-                build_tables,
+                memo.as_ref(),
             );
             (0..m)
                 .into_par_iter()
@@ -187,6 +192,7 @@ pub(crate) fn run(
         {
             best = Some(Best {
                 cells: walks[ant].cells.clone(),
+                dirs: walks[ant].dirs.clone(),
                 key,
                 length_cells: walks[ant].length_cells(),
             });
@@ -207,18 +213,18 @@ pub(crate) fn run(
             DepositRule::All => {
                 for (w, &key) in walks.iter().zip(&keys) {
                     if w.succeeded() {
-                        deposit_path(&mut field, &topo, &w.cells, q / key);
+                        deposit_path(&mut field, &w.cells, &w.dirs, q / key);
                     }
                 }
             }
             DepositRule::IterationBest => {
                 if let Some((ant, key)) = iteration_best {
-                    deposit_path(&mut field, &topo, &walks[ant].cells, q / key);
+                    deposit_path(&mut field, &walks[ant].cells, &walks[ant].dirs, q / key);
                 }
             }
             DepositRule::BestSoFar => {
                 if let Some(b) = &best {
-                    deposit_path(&mut field, &topo, &b.cells, q / b.key);
+                    deposit_path(&mut field, &b.cells, &b.dirs, q / b.key);
                 }
             }
         }
@@ -285,12 +291,11 @@ pub(crate) fn run(
     })
 }
 
-/// Adds `amount` to every directed edge of `cells` (Eq. 5).
-fn deposit_path(field: &mut PheromoneField, topo: &Topology, cells: &[u32], amount: f64) {
-    for pair in cells.windows(2) {
-        if let Some(d) = topo.direction(pair[0], pair[1]) {
-            field.deposit(pair[0] as usize * 8 + d, amount);
-        }
+/// Adds `amount` to every directed edge of a path (Eq. 5): the move `dirs[i]` out of
+/// `cells[i]`.
+fn deposit_path(field: &mut PheromoneField, cells: &[u32], dirs: &[u8], amount: f64) {
+    for (&c, &d) in cells.iter().zip(dirs) {
+        field.deposit(c as usize * 8 + d as usize, amount);
     }
 }
 

@@ -44,8 +44,18 @@ pub fn beta_at(beta: f64, k: f64, big_k: f64) -> f64 {
 /// Eq. 13, as read for the candidate j: `δ2(k, j) = e^((k − K)/K) · (d_ST − d_jT) / d_ST`,
 /// clamped to [0, 1] (a candidate farther from T than S is gives 0). `δ1 = 1 − δ2`.
 pub fn delta2_at(k: f64, big_k: f64, d_st_cells: f64, d_jt_cells: f64) -> f64 {
+    delta2_from_factor(delta2_factor(k, big_k), d_st_cells, d_jt_cells)
+}
+
+/// The iteration factor `e^((k − K)/K)` of Eq. 13 (computed once per iteration).
+pub fn delta2_factor(k: f64, big_k: f64) -> f64 {
+    ((k - big_k) / big_k).exp()
+}
+
+/// Eq. 13 from its iteration factor `e^((k − K)/K)` (see [`delta2_at`]).
+pub fn delta2_from_factor(factor: f64, d_st_cells: f64, d_jt_cells: f64) -> f64 {
     let d_st = d_st_cells.max(1.0);
-    (((k - big_k) / big_k).exp() * (d_st - d_jt_cells) / d_st).clamp(0.0, 1.0)
+    (factor * (d_st - d_jt_cells) / d_st).clamp(0.0, 1.0)
 }
 
 /// Eq. 14, as printed: `ρ(k) = ρ (1 + k/K)` for `k < until·K` (the paper's `until` = 0.8),

@@ -120,6 +120,7 @@ impl Topology {
     }
 
     /// The direction of the move `from → to` between neighbours.
+    #[cfg(test)]
     pub fn direction(&self, from: u32, to: u32) -> Option<usize> {
         let delta = to as isize - from as isize;
         (0..8).find(|&d| self.offsets[d] == delta && self.allowed[from as usize] & (1 << d) != 0)
