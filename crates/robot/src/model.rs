@@ -36,6 +36,9 @@ pub struct Wheel {
     pub link: String,
     /// Ground contact point in the base frame (the joint origin projected to the plane), m.
     pub contact_base_m: Point2<f64>,
+    /// The wheel link's moment of inertia about its joint axis (through the joint origin), kg·m².
+    /// Excludes the motor's rotor (see [`MotorConstants::reflected_rotor_inertia_kg_m2`]).
+    pub spin_inertia_kg_m2: f64,
 }
 
 /// The wheels' speed and torque limits.
@@ -139,6 +142,11 @@ impl DiffDriveModel {
             joint: joint.name.clone(),
             link: joint.child.link.clone(),
             contact_base_m: Point2::new(joint.origin.xyz[0], joint.origin.xyz[1]),
+            spin_inertia_kg_m2: robot
+                .links
+                .iter()
+                .find(|l| l.name == joint.child.link)
+                .map_or(0.0, |l| spin_inertia(&l.inertial, joint)),
         };
         let left_wheel = wheel(left_joint);
         let right_wheel = wheel(right_joint);
@@ -412,6 +420,28 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
         Translation3::new(x, y, z),
         UnitQuaternion::from_euler_angles(roll, pitch, yaw),
     )
+}
+
+/// A link's moment of inertia about its joint's axis line through the joint origin (the child
+/// frame's origin), parallel-axis term included, kg·m².
+fn spin_inertia(inertial: &urdf_rs::Inertial, joint: &urdf_rs::Joint) -> f64 {
+    let [x, y, z] = *joint.axis.xyz;
+    let axis = Vector3::new(x, y, z);
+    let norm = axis.norm();
+    if norm == 0.0 {
+        return 0.0;
+    }
+    let axis = axis / norm;
+    let frame = pose_to_isometry(&inertial.origin);
+    let i = &inertial.inertia;
+    let local = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    let r = frame.rotation.to_rotation_matrix().into_inner();
+    let about_com = (r * local * r.transpose()).dot(&(axis * axis.transpose()));
+    let offset = frame.translation.vector;
+    let off_axis_sq = (offset - axis * offset.dot(&axis)).norm_squared();
+    about_com + inertial.mass.value * off_axis_sq
 }
 
 /// A joint's axis expressed in its parent link's frame (unit length, or zero for a zero axis).

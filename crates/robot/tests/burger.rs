@@ -33,6 +33,8 @@ fn burger_geometry_matches_the_urdf_facts() {
     );
     // base_footprint -> base_link 0.010 + joint 0.023 = 0.033 m: the radius cross-check.
     assert!((m.axle_height_m.unwrap_or(f64::NAN) - 0.033).abs() < 1e-12);
+    // The wheel link's izz about its own z, the joint axis.
+    assert!((m.left_wheel.spin_inertia_kg_m2 - 2.0712558e-5).abs() < 1e-15);
     assert_eq!(m.casters_base_m.len(), 1);
     assert!((m.casters_base_m[0].x + 0.081).abs() < 1e-12);
     assert_eq!(m.wheel_limits.max_speed_rad_s, 5.969);

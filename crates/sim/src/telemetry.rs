@@ -1,0 +1,191 @@
+//! What the simulator reports each step, the observer that receives it, and a run summary.
+
+use nalgebra::{Isometry2, Point2, Vector2};
+
+/// The robot's velocity at the base origin, in the robot frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Twist {
+    /// Forward speed, m/s.
+    pub forward_m_s: f64,
+    /// Leftward (lateral) speed, m/s.
+    pub lateral_m_s: f64,
+    /// Yaw rate, rad/s (counter-clockwise positive).
+    pub yaw_rate_rad_s: f64,
+}
+
+/// One wheel's state over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelTelemetry {
+    /// Commanded wheel speed (after the speed limit), rad/s.
+    pub commanded_rad_s: f64,
+    /// Wheel speed at the end of the step, rad/s.
+    pub speed_rad_s: f64,
+    /// Motor terminal voltage set by the velocity loop (within ±supply), V.
+    pub voltage_v: f64,
+    /// Winding current, A (signed).
+    pub current_a: f64,
+    /// Motor output torque, N·m (signed).
+    pub torque_n_m: f64,
+    /// Electrical power drawn from the supply by this servo, standby included, W.
+    pub power_w: f64,
+    /// Longitudinal ground force on the robot at this wheel, N (forward positive).
+    pub traction_force_n: f64,
+    /// Lateral ground force on the robot at this wheel, N (leftward positive).
+    pub lateral_force_n: f64,
+    /// Longitudinal slip at the end of the step: ground speed of the contact point minus rim
+    /// speed, m/s.
+    pub slip_m_s: f64,
+}
+
+/// A contact between the robot and an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Index of the obstacle in `World::obstacles`.
+    pub obstacle_index: usize,
+    /// Deepest contact point on the robot, world frame, m.
+    pub point_world_m: Point2<f64>,
+    /// Contact normal pointing from the obstacle towards the robot, world frame.
+    pub normal_world: Vector2<f64>,
+    /// Impulse the obstacle applied to the robot during the step, N·s.
+    pub impulse_n_s: f64,
+    /// Penetration depth (0 when only touching), m.
+    pub depth_m: f64,
+}
+
+/// Everything the simulator reports for one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimStep {
+    /// Step index, from 1.
+    pub index: u64,
+    /// Simulated time at the end of the step, s.
+    pub time_s: f64,
+    /// Step length, s.
+    pub dt_s: f64,
+    /// The robot's pose: `p_world = world_from_robot * p_robot` (robot frame = base link
+    /// projected to the ground).
+    pub world_from_robot: Isometry2<f64>,
+    /// Velocity, robot frame.
+    pub twist: Twist,
+    /// Left and right wheel.
+    pub wheels: [WheelTelemetry; 2],
+    /// Electrical power of both servos over the step, standby included, W.
+    pub power_w: f64,
+    /// Energy drawn since the start: the sum of `power_w · dt_s` over the steps so far, J.
+    pub energy_j: f64,
+    /// Contacts with obstacles at the end of the step.
+    pub contacts: Vec<Contact>,
+}
+
+impl SimStep {
+    /// Forward speed, m/s.
+    pub fn speed_m_s(&self) -> f64 {
+        self.twist.forward_m_s
+    }
+
+    /// Heading, rad in (−π, π].
+    pub fn yaw_rad(&self) -> f64 {
+        self.world_from_robot.rotation.angle()
+    }
+}
+
+/// Receives every step (a recorder, a plot, a test).
+pub trait SimObserver {
+    /// Called once per step, after the step.
+    fn on_step(&mut self, step: &SimStep);
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoopSimObserver;
+
+impl SimObserver for NoopSimObserver {
+    fn on_step(&mut self, _step: &SimStep) {}
+}
+
+impl<F: FnMut(&SimStep)> SimObserver for F {
+    fn on_step(&mut self, step: &SimStep) {
+        self(step);
+    }
+}
+
+/// A summary of a run, accumulated step by step (itself an observer).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrajectorySummary {
+    /// Steps seen.
+    pub steps: u64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Pose at the start (set by [`TrajectorySummary::new`]).
+    pub start: Option<Isometry2<f64>>,
+    /// Pose after the last step.
+    pub end: Option<Isometry2<f64>>,
+    /// Path length of the base origin, m.
+    pub distance_m: f64,
+    /// Total absolute heading change, rad.
+    pub turned_rad: f64,
+    /// Largest |forward speed|, m/s.
+    pub max_speed_m_s: f64,
+    /// Steps with at least one contact.
+    pub contact_steps: u64,
+    /// Obstacles touched, sorted, each once.
+    pub obstacles_touched: Vec<usize>,
+    /// Energy drawn, J.
+    pub energy_j: f64,
+    /// Largest power over a step, W.
+    pub max_power_w: f64,
+}
+
+impl TrajectorySummary {
+    /// A summary starting from pose `start`.
+    pub fn new(start: Isometry2<f64>) -> Self {
+        Self {
+            start: Some(start),
+            ..Self::default()
+        }
+    }
+
+    /// Mean speed: distance over duration, m/s (0 for an empty run).
+    pub fn mean_speed_m_s(&self) -> f64 {
+        if self.duration_s > 0.0 {
+            self.distance_m / self.duration_s
+        } else {
+            0.0
+        }
+    }
+
+    /// Mean power: energy over duration, W.
+    pub fn mean_power_w(&self) -> f64 {
+        if self.duration_s > 0.0 {
+            self.energy_j / self.duration_s
+        } else {
+            0.0
+        }
+    }
+}
+
+impl SimObserver for TrajectorySummary {
+    fn on_step(&mut self, step: &SimStep) {
+        if let Some(previous) = self.end.or(self.start) {
+            self.distance_m +=
+                (step.world_from_robot.translation.vector - previous.translation.vector).norm();
+            self.turned_rad += previous
+                .rotation
+                .angle_to(&step.world_from_robot.rotation)
+                .abs();
+        }
+        self.end = Some(step.world_from_robot);
+        self.steps += 1;
+        self.duration_s = step.time_s;
+        self.max_speed_m_s = self.max_speed_m_s.max(step.twist.forward_m_s.abs());
+        self.max_power_w = self.max_power_w.max(step.power_w);
+        self.energy_j = step.energy_j;
+        if !step.contacts.is_empty() {
+            self.contact_steps += 1;
+            for c in &step.contacts {
+                if let Err(at) = self.obstacles_touched.binary_search(&c.obstacle_index) {
+                    self.obstacles_touched.insert(at, c.obstacle_index);
+                }
+            }
+        }
+    }
+}

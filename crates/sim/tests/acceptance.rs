@@ -1,0 +1,453 @@
+//! Acceptance tests of the simulated TurtleBot3 Burger: step responses, walls, power and energy,
+//! determinism. Figures the tests pin are stated in each test's comment.
+
+use std::path::PathBuf;
+
+use antnav_robot::{DiffDriveModel, WheelSpeeds, load_urdf_file};
+use antnav_sim::{DriveCommand, Sim, SimConfig, SimError, SimStep};
+use antnav_world::{Bounds, Shape, World};
+use nalgebra::{Isometry2, Point2, Vector2};
+
+fn burger() -> DiffDriveModel {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/turtlebot3_burger.urdf");
+    load_urdf_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn world(obstacles: Vec<Shape>) -> World {
+    World {
+        name: "test".to_owned(),
+        bounds: Bounds {
+            min_m: Point2::new(-10.0, -10.0),
+            max_m: Point2::new(10.0, 10.0),
+        },
+        resolution_m: 0.05,
+        obstacles,
+    }
+}
+
+fn sim_at(obstacles: Vec<Shape>, config: SimConfig, start: Isometry2<f64>) -> Sim {
+    Sim::new(&world(obstacles), &burger(), start, config).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn sim(obstacles: Vec<Shape>, config: SimConfig) -> Sim {
+    sim_at(obstacles, config, Isometry2::identity())
+}
+
+fn forward(v_m_s: f64) -> DriveCommand {
+    DriveCommand::Unicycle {
+        v_m_s,
+        omega_rad_s: 0.0,
+    }
+}
+
+fn record(
+    sim: &mut Sim,
+    duration_s: f64,
+    command: impl FnMut(f64) -> DriveCommand,
+) -> Vec<SimStep> {
+    let mut steps = Vec::new();
+    sim.run(duration_s, command, &mut |s: &SimStep| {
+        steps.push(s.clone())
+    });
+    steps
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    sum / n as f64
+}
+
+/// The steady straight speed the motor model allows at full supply voltage: the load on each
+/// wheel is half the caster's sliding resistance `c·m·g/3`, and the torque-speed line
+/// `τ = k_t (U − k_e ω) / R` meets it at `ω`; the wheels roll, so `v = r·ω`.
+fn motor_limited_speed_m_s(model: &DiffDriveModel, config: &SimConfig) -> f64 {
+    let caster_n = config.caster_resistance_coeff * model.mass_kg * config.gravity_m_s2 / 3.0;
+    let load_n_m = model.wheel_radius_m * caster_n / 2.0;
+    model.wheel_radius_m * model.dc_motor().full_voltage_speed_rad_s(load_n_m)
+}
+
+/// 0.2 m/s commanded for 5 s. 0.2 m/s needs 6.06 rad/s at the wheel, above the 5.969 rad/s
+/// limit (57 rpm), so the servo runs at full voltage: the model allows 0.19655 m/s
+/// (r·ω with ω = 5.9561 rad/s against the caster's 0.0027 N·m per wheel). The run settles
+/// within 0.1 % of that (the test allows 5 %) with no heading drift.
+#[test]
+fn straight_at_0p2_settles_at_the_motor_limited_speed() {
+    let config = SimConfig::default();
+    let model = burger();
+    let expected = motor_limited_speed_m_s(&model, &config);
+    assert!((expected - 0.19655).abs() < 5e-5, "{expected}");
+    let mut sim = sim(vec![], config);
+    let steps = record(&mut sim, 5.0, |_| forward(0.2));
+    assert_eq!(steps.len(), 1000);
+    let settled = mean(steps[800..].iter().map(|s| s.speed_m_s()));
+    assert!(
+        (settled - expected).abs() < 0.05 * expected,
+        "settled {settled} vs {expected}"
+    );
+    assert!(
+        (settled - expected).abs() < 0.001 * expected,
+        "settled {settled} vs {expected}"
+    );
+    // The loop holds the motor at (within 0.1 % of) the full supply voltage.
+    let voltage_v = steps[999].wheels[0].voltage_v;
+    assert!(voltage_v <= 11.1 && voltage_v > 11.1 * 0.999, "{voltage_v}");
+    for s in &steps {
+        assert!(
+            s.yaw_rad().abs().to_degrees() < 1.0,
+            "heading drift {} at {}",
+            s.yaw_rad(),
+            s.time_s
+        );
+        assert!(s.contacts.is_empty());
+    }
+    let end = steps[999].world_from_robot.translation.vector;
+    assert!(end.y.abs() < 1e-6 && end.x > 0.9 && end.x < 1.0, "{end}");
+}
+
+/// A pure spin at 2.0 rad/s needs ±4.848 rad/s at the wheels, inside the 5.969 rad/s limit, so
+/// the command itself is reachable: the spin settles within 0.1 % of 2.0 rad/s (5 % allowed)
+/// and the robot stays in place.
+#[test]
+fn pure_spin_reaches_the_commanded_rate() {
+    let model = burger();
+    let wheels = model.wheel_speeds_from_unicycle(0.0, 2.0);
+    assert!(wheels.right_rad_s < model.wheel_limits.max_speed_rad_s);
+    assert!((wheels.right_rad_s - 2.0 * 0.08 / 0.033).abs() < 1e-12);
+    let mut sim = sim(vec![], SimConfig::default());
+    let steps = record(&mut sim, 5.0, |_| DriveCommand::Unicycle {
+        v_m_s: 0.0,
+        omega_rad_s: 2.0,
+    });
+    let settled = mean(steps[800..].iter().map(|s| s.twist.yaw_rate_rad_s));
+    assert!((settled - 2.0).abs() < 0.05 * 2.0, "{settled}");
+    assert!((settled - 2.0).abs() < 0.001 * 2.0, "{settled}");
+    let drift = steps[999].world_from_robot.translation.vector.norm();
+    assert!(drift < 0.01, "the spin drifted {drift} m");
+}
+
+/// From full speed (0.22 m/s commanded, clamped to the wheel limit; 0.1966 m/s reached) the
+/// robot stops — |v| < 5 mm/s for good — 0.13 s after the stop command (0.5 s allowed).
+#[test]
+fn stops_from_full_speed_within_half_a_second() {
+    let mut sim = sim(vec![], SimConfig::default());
+    let steps = record(&mut sim, 4.0, |t| {
+        if t < 2.0 {
+            forward(0.22)
+        } else {
+            DriveCommand::STOP
+        }
+    });
+    assert!(steps[399].speed_m_s() > 0.19);
+    let last_moving = steps
+        .iter()
+        .rposition(|s| s.speed_m_s().abs() >= 0.005)
+        .unwrap_or(0);
+    let stop_time_s = steps[last_moving].time_s - 2.0;
+    assert!(stop_time_s < 0.5, "stopping took {stop_time_s} s");
+    assert!(
+        stop_time_s > 0.05,
+        "an implausibly abrupt stop: {stop_time_s} s"
+    );
+    assert!(steps[799].speed_m_s().abs() < 1e-4 && steps[799].twist.yaw_rate_rad_s.abs() < 1e-4);
+}
+
+/// A 2 cm wall across the path at x = 1.0. The robot's front (0.038 m ahead of the axle) must
+/// stop at the wall — axle at 0.962 m, within rapier's contact tolerance of a millimetre — and
+/// a contact with the wall (obstacle 1; obstacle 0 is an unrelated box) is reported, at 200 Hz
+/// and at 50 Hz physics. It never passes the wall.
+fn drives_into_a_wall(physics_hz: f64) {
+    let config = SimConfig {
+        physics_hz,
+        ..SimConfig::default()
+    };
+    let obstacles = vec![
+        Shape::Rectangle {
+            centre_m: Point2::new(-3.0, 3.0),
+            half_extents_m: Vector2::new(0.2, 0.2),
+            yaw_rad: 0.0,
+        },
+        Shape::Rectangle {
+            centre_m: Point2::new(1.01, 0.0),
+            half_extents_m: Vector2::new(0.01, 1.0),
+            yaw_rad: 0.0,
+        },
+    ];
+    let mut sim = sim(obstacles, config);
+    let steps = record(&mut sim, 8.0, |_| forward(0.2));
+    let wall_face_m = 1.0;
+    let front_m = 0.038;
+    for s in &steps {
+        let x = s.world_from_robot.translation.x;
+        assert!(
+            x + front_m < wall_face_m + 0.002,
+            "at {} s the front is at {} m, past the wall",
+            s.time_s,
+            x + front_m
+        );
+    }
+    let last = &steps[steps.len() - 1];
+    let x = last.world_from_robot.translation.x;
+    assert!(
+        (x + front_m - wall_face_m).abs() < 0.002,
+        "stopped at {x} m"
+    );
+    assert!(last.speed_m_s().abs() < 1e-3);
+    assert_eq!(last.contacts.len(), 1, "{:?}", last.contacts);
+    let contact = last.contacts[0];
+    assert_eq!(contact.obstacle_index, 1);
+    assert!(
+        (contact.normal_world - Vector2::new(-1.0, 0.0)).norm() < 1e-3,
+        "{contact:?}"
+    );
+    assert!(
+        (contact.point_world_m.x - wall_face_m).abs() < 0.002,
+        "{contact:?}"
+    );
+    assert!(contact.impulse_n_s > 0.0);
+    let first_contact = steps
+        .iter()
+        .position(|s| !s.contacts.is_empty())
+        .unwrap_or(usize::MAX);
+    assert!(first_contact < steps.len());
+    // Pushing against the wall: the wheels slip and the motors draw more than when cruising.
+    assert!(last.power_w > 2.0, "{}", last.power_w);
+}
+
+#[test]
+fn wall_stops_the_robot_at_200_hz() {
+    drives_into_a_wall(200.0);
+}
+
+#[test]
+fn wall_stops_the_robot_at_50_hz() {
+    drives_into_a_wall(50.0);
+}
+
+/// Standing still, each servo draws only its standby current: 2 × 11.1 V × 0.052 A = 1.1544 W,
+/// exactly, every step.
+#[test]
+fn standing_still_draws_the_standby_power_only() {
+    let mut sim = sim(vec![], SimConfig::default());
+    let steps = record(&mut sim, 2.0, |_| DriveCommand::STOP);
+    for s in &steps {
+        assert_eq!(s.power_w, 2.0 * 11.1 * 0.052);
+        assert_eq!(s.wheels[0].current_a, 0.0);
+        assert_eq!(s.speed_m_s(), 0.0);
+    }
+}
+
+/// At constant 0.2 m/s (0.1966 m/s reached) the power settles at 1.2083 W (standby 1.1544 W plus
+/// 0.027 W per motor) and stays within a 1e-6 W band over 1–5 s.
+#[test]
+fn power_is_steady_at_constant_speed() {
+    let mut sim = sim(vec![], SimConfig::default());
+    let steps = record(&mut sim, 5.0, |_| forward(0.2));
+    let (lo, hi) = steps[200..]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.power_w), hi.max(s.power_w))
+        });
+    assert!(hi - lo < 1e-6, "band {lo}..{hi} W");
+    assert!((lo - 1.2083).abs() < 5e-4, "{lo}");
+    // Each motor's share is U·i with i from the torque-speed line.
+    let w = &steps[999].wheels[0];
+    assert!((w.power_w - (11.1 * 0.052 + w.voltage_v * w.current_a)).abs() < 1e-12);
+}
+
+/// A mixed run (accelerate, turn, spin, stop, push a wall): the reported energy is the sum of the
+/// logged power × dt to 1e-9 relative.
+#[test]
+fn energy_is_the_integral_of_the_logged_power() {
+    let obstacles = vec![Shape::Circle {
+        centre_m: Point2::new(0.9, 0.3),
+        radius_m: 0.2,
+    }];
+    let mut sim = sim(obstacles, SimConfig::default());
+    let steps = record(&mut sim, 12.0, mixed_script);
+    let integral: f64 = steps.iter().map(|s| s.power_w * s.dt_s).sum();
+    let energy = steps[steps.len() - 1].energy_j;
+    assert!(energy > 10.0);
+    assert!(
+        ((energy - integral) / integral).abs() < 1e-9,
+        "{energy} vs {integral}"
+    );
+    assert!((energy - sim.energy_j()).abs() == 0.0);
+}
+
+fn mixed_script(t: f64) -> DriveCommand {
+    match t {
+        t if t < 2.0 => forward(0.2),
+        t if t < 4.0 => DriveCommand::Unicycle {
+            v_m_s: 0.1,
+            omega_rad_s: 0.8,
+        },
+        t if t < 5.0 => DriveCommand::Unicycle {
+            v_m_s: 0.0,
+            omega_rad_s: -2.5,
+        },
+        t if t < 6.0 => DriveCommand::STOP,
+        t if t < 8.0 => DriveCommand::Wheels(WheelSpeeds {
+            left_rad_s: 3.0,
+            right_rad_s: 5.0,
+        }),
+        _ => forward(0.2),
+    }
+}
+
+/// Same inputs, same trajectory, bit for bit.
+#[test]
+fn runs_are_deterministic() {
+    let obstacles = vec![Shape::Circle {
+        centre_m: Point2::new(0.9, 0.3),
+        radius_m: 0.2,
+    }];
+    let a = record(
+        &mut sim(obstacles.clone(), SimConfig::default()),
+        12.0,
+        mixed_script,
+    );
+    let b = record(
+        &mut sim(obstacles, SimConfig::default()),
+        12.0,
+        mixed_script,
+    );
+    assert_eq!(a, b);
+    assert!(
+        a.iter().any(|s| !s.contacts.is_empty()),
+        "the script should touch the obstacle"
+    );
+}
+
+/// In open space the simulator integrates the free body itself; stepping rapier every step
+/// instead gives the same trajectory to f32 precision.
+#[test]
+fn open_space_integration_matches_rapier() {
+    let ours = record(&mut sim(vec![], SimConfig::default()), 10.0, mixed_script);
+    let config = SimConfig {
+        always_step_rapier: true,
+        ..SimConfig::default()
+    };
+    let rapier = record(&mut sim(vec![], config), 10.0, mixed_script);
+    for (a, b) in ours.iter().zip(&rapier) {
+        let d =
+            (a.world_from_robot.translation.vector - b.world_from_robot.translation.vector).norm();
+        let dyaw = a
+            .world_from_robot
+            .rotation
+            .angle_to(&b.world_from_robot.rotation)
+            .abs();
+        assert!(
+            d < 2e-4 && dyaw < 2e-4,
+            "at {} s: {d} m, {dyaw} rad",
+            a.time_s
+        );
+        assert!(
+            (a.speed_m_s() - b.speed_m_s()).abs() < 1e-4,
+            "at {} s",
+            a.time_s
+        );
+    }
+}
+
+/// A concave (L-shaped) obstacle is solid: driving into its inner corner stops at its faces.
+#[test]
+fn concave_polygon_is_solid() {
+    let l_shape = Shape::Polygon {
+        vertices_m: vec![
+            Point2::new(0.5, -1.0),
+            Point2::new(1.5, -1.0),
+            Point2::new(1.5, 1.0),
+            Point2::new(0.5, 1.0),
+            Point2::new(0.5, 0.6),
+            Point2::new(1.0, 0.6),
+            Point2::new(1.0, -0.6),
+            Point2::new(0.5, -0.6),
+        ],
+    };
+    let mut sim = sim(vec![l_shape], SimConfig::default());
+    let steps = record(&mut sim, 8.0, |_| forward(0.2));
+    let last = &steps[steps.len() - 1];
+    let x = last.world_from_robot.translation.x;
+    assert!((x + 0.038 - 1.0).abs() < 0.002, "stopped at {x}");
+    assert_eq!(last.contacts.first().map(|c| c.obstacle_index), Some(0));
+}
+
+/// A wheel-speed command turns on the arc its speeds define: 3 and 5 rad/s give
+/// v = 0.132 m/s, ω = 0.4125 rad/s.
+#[test]
+fn wheel_speed_commands_drive_the_arc() {
+    let mut sim = sim(vec![], SimConfig::default());
+    let steps = record(&mut sim, 3.0, |_| {
+        DriveCommand::Wheels(WheelSpeeds {
+            left_rad_s: 3.0,
+            right_rad_s: 5.0,
+        })
+    });
+    let last = &steps[steps.len() - 1];
+    assert!(
+        (last.speed_m_s() - 0.132).abs() < 1e-3,
+        "{}",
+        last.speed_m_s()
+    );
+    assert!(
+        (last.twist.yaw_rate_rad_s - 0.4125).abs() < 1e-3,
+        "{}",
+        last.twist.yaw_rate_rad_s
+    );
+    assert!(last.twist.lateral_m_s.abs() < 1e-3);
+    assert!(
+        (last.wheels[0].speed_rad_s - 3.0).abs() < 1e-3
+            && (last.wheels[1].speed_rad_s - 5.0).abs() < 1e-3
+    );
+}
+
+#[test]
+fn bad_set_ups_are_rejected() {
+    let model = burger();
+    let box_at_origin = Shape::Rectangle {
+        centre_m: Point2::new(0.0, 0.0),
+        half_extents_m: Vector2::new(0.3, 0.3),
+        yaw_rad: 0.0,
+    };
+    let err = Sim::new(
+        &world(vec![box_at_origin]),
+        &model,
+        Isometry2::identity(),
+        SimConfig::default(),
+    )
+    .err();
+    assert!(
+        matches!(err, Some(SimError::StartInCollision { index: 0 })),
+        "{err:?}"
+    );
+    let config = SimConfig {
+        physics_hz: 0.0,
+        ..SimConfig::default()
+    };
+    let err = Sim::new(&world(vec![]), &model, Isometry2::identity(), config)
+        .err()
+        .map(|e| e.to_string());
+    assert_eq!(
+        err.as_deref(),
+        Some("simulation setting `physics_hz` = 0 is out of range")
+    );
+    let flat = Shape::Circle {
+        centre_m: Point2::new(3.0, 0.0),
+        radius_m: -1.0,
+    };
+    let err = Sim::new(
+        &world(vec![flat]),
+        &model,
+        Isometry2::identity(),
+        SimConfig::default(),
+    )
+    .err();
+    assert!(
+        matches!(err, Some(SimError::BadObstacle { index: 0, .. })),
+        "{err:?}"
+    );
+    let start = Isometry2::new(Vector2::new(f64::NAN, 0.0), 0.0);
+    let err = Sim::new(&world(vec![]), &model, start, SimConfig::default()).err();
+    assert!(matches!(err, Some(SimError::BadStart { .. })), "{err:?}");
+}
