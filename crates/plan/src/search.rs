@@ -1,9 +1,11 @@
 //! Exact best-first searches on the 8-connected grid: A* with the octile heuristic and Dijkstra.
 //!
 //! Both share one core ([`GridSearch`]): flat per-cell arrays indexed by the row-major cell
-//! index (`u32`), f64 costs, a binary heap of `(f, g, index)` entries with lazy deletion, and a
-//! generation stamp so that the per-cell arrays are reused across queries without being cleared.
-//! Dijkstra is the same search with a zero heuristic.
+//! index (a `u32` mark holding a generation stamp, the closed flag and the direction of the
+//! parent, and an f64 cost `g`), a binary heap of 16-byte `u128` keys with lazy deletion, a
+//! precomputed table of the moves each neighbourhood allows, and index offsets per move. The
+//! generation stamp lets the arrays be reused across queries without being cleared. Dijkstra is
+//! the same search with a zero heuristic.
 //!
 //! **Optimality.** Step costs are 1 (straight) and √2 (diagonal) cells (Eq. 18–19). The octile
 //! distance `max(dx, dy) + (√2 − 1)·min(dx, dy)` is the exact length of an obstacle-free
@@ -11,13 +13,14 @@
 //! cost along a step (consistent) under both diagonal rules. Each cell is therefore expanded at
 //! most once and the first time the goal is taken from the heap its cost is optimal.
 //!
-//! **Tie-breaking (deterministic).** The heap pops the entry with the lowest `f = g + h`; among
-//! equal `f`, the one with the highest `g` (deepest, which makes A* run straight at the goal on
-//! open ground); among equal `f` and `g`, the lowest row-major cell index. A cell keeps the
-//! parent that first offered it its lowest `g`; neighbours are generated in the order of
-//! [`MOVES`]. The order is total, so the same request always gives the same path, whatever the
-//! heap's internal layout. For Dijkstra `h = 0`, so the rule reads: lowest `g`, then lowest
-//! index.
+//! **Tie-breaking (deterministic).** The open list yields the entry with the lowest
+//! `f = g + h`; among equal `f`, the one with the highest `g` (deepest, which makes A* run
+//! straight at the goal on open ground), `g` being compared rounded to f32 (distinct costs
+//! `a + b√2` stay distinct in f32 for costs up to about a thousand cells; beyond, two nearly
+//! equal ones may tie and fall through to the next rule); then the lowest row-major cell index. A cell keeps the parent that first offered it its lowest `g`; neighbours are
+//! generated in the order of [`MOVES`]. The order is total and keys are unique, so the same
+//! request always gives the same path. For Dijkstra `h = 0`, so the rule reads: lowest `g`,
+//! then lowest index.
 //!
 //! **Errors.** The classification is that of [`crate::validate_request`]: bounds and occupancy
 //! are checked first; a goal that cannot be reached is [`PlanError::NoPath`]. The reachability
@@ -27,7 +30,7 @@
 //! first runs the reachability check and reports `NoPath` when the goal is unreachable, exactly
 //! as validating first would have.
 
-use std::cmp::Ordering;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::f64::consts::SQRT_2;
 use std::sync::Mutex;
@@ -58,53 +61,79 @@ enum Heuristic {
     Zero,
 }
 
-/// A heap entry. Costs are non-negative f64, stored as their IEEE bits, whose integer order is
-/// the numeric order for non-negative values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Entry {
-    f_bits: u64,
-    g_bits: u64,
-    index: u32,
+/// The heap key of an open entry, smallest first: `f` (as its IEEE bits, whose integer order
+/// is the numeric order of non-negative floats) in the top 64 bits, then the bitwise complement
+/// of `g` rounded to f32 (so a higher `g` sorts first), then the cell index. One `u128`
+/// comparison orders two entries, and an entry is 16 bytes.
+fn heap_key(f: f64, g: f64, index: u32) -> u128 {
+    let g_rank = !(g as f32).to_bits();
+    (u128::from(f.to_bits()) << 64) | (u128::from(g_rank) << 32) | u128::from(index)
 }
 
-impl Ord for Entry {
-    /// "Greater" pops first from the max-heap: lower f, then higher g, then lower index.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .f_bits
-            .cmp(&self.f_bits)
-            .then(self.g_bits.cmp(&other.g_bits))
-            .then(other.index.cmp(&self.index))
+/// The cell index in the low 32 bits of a heap key.
+fn key_index(key: u128) -> usize {
+    (key as u32) as usize
+}
+
+/// The moves allowed from a cell whose free neighbours are the bit mask `free` (bit `k` for
+/// `MOVES[k]`): every free straight neighbour, and every free diagonal whose two straight
+/// neighbours beside it are free too (without corner cutting) or every free diagonal (with).
+const fn allowed_moves(corner_cutting: bool) -> [u8; 256] {
+    let mut table = [0u8; 256];
+    let mut free = 0;
+    while free < 256 {
+        let mut allowed = 0u8;
+        let mut k = 0;
+        while k < 8 {
+            let m = MOVES[k];
+            let mut ok = free & (1 << k) != 0;
+            if ok && !corner_cutting && m.dx != 0 && m.dy != 0 {
+                let mut j = 0;
+                while j < 8 {
+                    let s = MOVES[j];
+                    let beside = (s.dx == m.dx && s.dy == 0) || (s.dx == 0 && s.dy == m.dy);
+                    if beside && free & (1 << j) == 0 {
+                        ok = false;
+                    }
+                    j += 1;
+                }
+            }
+            if ok {
+                allowed |= 1 << k;
+            }
+            k += 1;
+        }
+        table[free] = allowed;
+        free += 1;
     }
+    table
 }
 
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
+/// [`allowed_moves`] without corner cutting.
+const ALLOWED_NO_CORNER_CUTTING: [u8; 256] = allowed_moves(false);
+/// [`allowed_moves`] with corner cutting.
+const ALLOWED_CORNER_CUTTING: [u8; 256] = allowed_moves(true);
 
-/// Per-cell search state. `mark` is `generation << 1 | closed`; a cell whose generation is not
+/// `mark` of a cell: `generation << 4 | CLOSED | direction`, where `direction` is the index in
+/// [`MOVES`] of the step that reached the cell from its parent. A cell whose generation is not
 /// the current one has not been seen in this query.
-#[derive(Debug, Clone, Copy, Default)]
-struct Node {
-    g: f64,
-    parent: u32,
-    mark: u32,
-}
+const CLOSED: u32 = 1 << 3;
+/// The direction bits of a mark.
+const DIRECTION: u32 = 0b111;
 
-/// Reusable buffers of one search: per-cell state and the heap. Reusing a `GridSearch` over
-/// many queries (on grids of any size) avoids allocating and clearing per query.
+/// Reusable buffers of one search: per-cell marks and costs, and the heap. Reusing a
+/// `GridSearch` over many queries (on grids of any size) avoids allocating and clearing per
+/// query: a new generation number invalidates every mark at once.
 #[derive(Debug, Default)]
 pub struct GridSearch {
-    nodes: Vec<Node>,
+    marks: Vec<u32>,
+    g: Vec<f64>,
     generation: u32,
-    heap: BinaryHeap<Entry>,
+    heap: BinaryHeap<Reverse<u128>>,
 }
 
-/// The largest generation before the marks are cleared (the low bit of `mark` is the closed
-/// flag).
-const MAX_GENERATION: u32 = (u32::MAX >> 1) - 1;
+/// The largest generation before the marks are cleared (the low 4 bits of a mark are taken).
+const MAX_GENERATION: u32 = (u32::MAX >> 4) - 1;
 
 impl GridSearch {
     /// Empty buffers; they grow to the grid's size on first use.
@@ -125,11 +154,12 @@ impl GridSearch {
 
     /// Starts a new query on a grid of `len` cells and returns its generation.
     fn begin(&mut self, len: usize) -> u32 {
-        if self.nodes.len() < len {
-            self.nodes.resize(len, Node::default());
+        if self.marks.len() < len {
+            self.marks.resize(len, 0);
+            self.g.resize(len, 0.0);
         }
         if self.generation >= MAX_GENERATION {
-            self.nodes.iter_mut().for_each(|n| n.mark = 0);
+            self.marks.iter_mut().for_each(|m| *m = 0);
             self.generation = 0;
         }
         self.generation += 1;
@@ -168,6 +198,10 @@ impl GridSearch {
     }
 
     /// The search proper. Start and goal are in the grid and free.
+    ///
+    /// A cell is closed when it is first taken from the heap; later (stale) entries of it are
+    /// skipped. With a consistent heuristic its cost is final by then. The expansion reads the
+    /// cell's cost from `g`, not from the entry.
     fn search(
         &mut self,
         request: &PlanRequest<'_>,
@@ -178,11 +212,10 @@ impl GridSearch {
         let height = grid.height();
         let cells = grid.cells();
         let generation = self.begin(cells.len());
-        let open_mark = generation << 1;
-        let closed_mark = open_mark | 1;
+        let seen = generation << 4;
         let corner_cutting = request.diagonal == DiagonalRule::CornerCutting;
         let (goal_x, goal_y) = (request.goal.x, request.goal.y);
-        let goal_index = (goal_y * width + goal_x) as u32;
+        let goal_index = goal_y * width + goal_x;
         let h = |x: usize, y: usize| -> f64 {
             match heuristic {
                 Heuristic::Zero => 0.0,
@@ -199,41 +232,36 @@ impl GridSearch {
         let offsets: [isize; 8] =
             std::array::from_fn(|k| MOVES[k].dy as isize * w + MOVES[k].dx as isize);
         let costs: [f64; 8] = std::array::from_fn(|k| MOVES[k].length_cells);
-        // Without corner cutting a diagonal needs both straight moves beside it free: the
-        // bits of those moves, per move (0 for straight moves and under corner cutting).
-        let needs: [u8; 8] = std::array::from_fn(|k| {
-            let m = MOVES[k];
-            if corner_cutting || m.dx == 0 || m.dy == 0 {
-                return 0;
-            }
-            MOVES.iter().enumerate().fold(0u8, |acc, (j, s)| {
-                let beside = (s.dx == m.dx && s.dy == 0) || (s.dx == 0 && s.dy == m.dy);
-                if beside { acc | 1 << j } else { acc }
-            })
-        });
-
-        let start_index = (request.start.y * width + request.start.x) as u32;
-        self.nodes[start_index as usize] = Node {
-            g: 0.0,
-            parent: start_index,
-            mark: open_mark,
+        let allowed: &[u8; 256] = if corner_cutting {
+            &ALLOWED_CORNER_CUTTING
+        } else {
+            &ALLOWED_NO_CORNER_CUTTING
         };
+
+        let start_index = request.start.y * width + request.start.x;
+        self.marks[start_index] = seen;
+        self.g[start_index] = 0.0;
         let h0 = h(request.start.x, request.start.y);
-        self.heap.push(Entry {
-            f_bits: h0.to_bits(),
-            g_bits: 0.0f64.to_bits(),
-            index: start_index,
-        });
+        // The entry to expand next when it is known to be the smallest (see below), so that it
+        // need not go through the heap.
+        let mut pending = Some(heap_key(h0, 0.0, start_index as u32));
         let max_expansions = request.budget.max_expansions.unwrap_or(u64::MAX);
         if request.budget.is_cancelled() {
             return Err(PlanError::Cancelled);
         }
         let mut expanded: u64 = 0;
 
-        while let Some(entry) = self.heap.pop() {
-            let current = entry.index as usize;
-            let node = self.nodes[current];
-            if node.mark == closed_mark || entry.g_bits != node.g.to_bits() {
+        loop {
+            let key = match pending.take() {
+                Some(key) => key,
+                None => match self.heap.pop() {
+                    Some(Reverse(key)) => key,
+                    None => break,
+                },
+            };
+            let current = key_index(key);
+            let mark = self.marks[current];
+            if mark & CLOSED != 0 {
                 continue; // stale entry
             }
             if expanded >= max_expansions {
@@ -243,50 +271,72 @@ impl GridSearch {
             if expanded.is_multiple_of(CANCEL_CHECK_INTERVAL) && request.budget.is_cancelled() {
                 return Err(PlanError::Cancelled);
             }
-            self.nodes[current].mark = closed_mark;
-            if entry.index == goal_index {
-                return Ok(self.outcome(grid, start_index, goal_index, expanded));
+            self.marks[current] = mark | CLOSED;
+            if current == goal_index {
+                return Ok(self.outcome(grid, &offsets, start_index, goal_index, expanded));
             }
-            let g = node.g;
+            let g = self.g[current];
             let x = current % width;
             let y = current / width;
             // Free neighbours as a bit mask in the order of MOVES.
             let (east, west) = (x + 1 < width, x > 0);
             let (north, south) = (y + 1 < height, y > 0);
             let mut free = 0u8;
-            for (k, m) in MOVES.iter().enumerate() {
-                let inside = (m.dx <= 0 || east)
-                    && (m.dx >= 0 || west)
-                    && (m.dy <= 0 || north)
-                    && (m.dy >= 0 || south);
-                if inside && cells[(current as isize + offsets[k]) as usize] == CellState::Free {
-                    free |= 1 << k;
+            let mut best_child: Option<u128> = None;
+            if east && west && north && south {
+                // Interior cell: every neighbour is in the grid.
+                for (k, &offset) in offsets.iter().enumerate() {
+                    let n = (current as isize + offset) as usize;
+                    free |= u8::from(cells[n] == CellState::Free) << k;
+                }
+            } else {
+                for (k, m) in MOVES.iter().enumerate() {
+                    let inside = (m.dx <= 0 || east)
+                        && (m.dx >= 0 || west)
+                        && (m.dy <= 0 || north)
+                        && (m.dy >= 0 || south);
+                    if inside && cells[(current as isize + offsets[k]) as usize] == CellState::Free
+                    {
+                        free |= 1 << k;
+                    }
                 }
             }
-            for k in 0..8 {
-                if free & (1 << k) == 0 || free & needs[k] != needs[k] {
-                    continue;
-                }
+            let mut moves = allowed[free as usize];
+            while moves != 0 {
+                let k = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
                 let n = (current as isize + offsets[k]) as usize;
-                let next = self.nodes[n];
-                if next.mark == closed_mark {
-                    continue;
-                }
+                let next_mark = self.marks[n];
                 let g_new = g + costs[k];
-                if next.mark == open_mark && next.g <= g_new {
-                    continue;
+                if next_mark >> 4 == generation && (next_mark & CLOSED != 0 || self.g[n] <= g_new) {
+                    continue; // closed, or already open at no higher cost
                 }
-                self.nodes[n] = Node {
-                    g: g_new,
-                    parent: current as u32,
-                    mark: open_mark,
-                };
-                let f = g_new + h(n % width, n / width);
-                self.heap.push(Entry {
-                    f_bits: f.to_bits(),
-                    g_bits: g_new.to_bits(),
-                    index: n as u32,
-                });
+                self.marks[n] = seen | k as u32;
+                self.g[n] = g_new;
+                let nx = (x as i64 + MOVES[k].dx) as usize;
+                let ny = (y as i64 + MOVES[k].dy) as usize;
+                let f = g_new + h(nx, ny);
+                let child = heap_key(f, g_new, n as u32);
+                match best_child {
+                    Some(best) if best < child => self.heap.push(Reverse(child)),
+                    Some(best) => {
+                        self.heap.push(Reverse(best));
+                        best_child = Some(child);
+                    }
+                    None => best_child = Some(child),
+                }
+            }
+            // Pushing every child and popping the smallest entry is the same as taking the
+            // smallest child directly when it is smaller than the heap's top, or else swapping
+            // it with the top (one sift instead of a push and a pop): keys are unique, so the
+            // order is exactly that of push-then-pop, and a straight run skips the heap.
+            if let Some(best) = best_child {
+                match self.heap.peek_mut() {
+                    Some(mut top) if top.0 < best => {
+                        pending = Some(std::mem::replace(&mut *top, Reverse(best)).0);
+                    }
+                    _ => pending = Some(best),
+                }
             }
         }
         Err(no_path(request))
@@ -296,18 +346,20 @@ impl GridSearch {
     fn outcome(
         &self,
         grid: &OccupancyGrid,
-        start_index: u32,
-        goal_index: u32,
+        offsets: &[isize; 8],
+        start_index: usize,
+        goal_index: usize,
         expanded: u64,
     ) -> PlanOutcome {
         let mut path = Vec::new();
         let mut i = goal_index;
         loop {
-            path.push(grid.coord(i as usize));
+            path.push(grid.coord(i));
             if i == start_index {
                 break;
             }
-            i = self.nodes[i as usize].parent;
+            let direction = (self.marks[i] & DIRECTION) as usize;
+            i = (i as isize - offsets[direction]) as usize;
         }
         path.reverse();
         PlanOutcome {
