@@ -124,7 +124,7 @@ fn per_query_medians(map: &str, grid: &OccupancyGrid, scen: &[MovingAiScenario])
         }
         match (a, b) {
             (Some(a), Some(b)) => assert!(
-                (a - b).abs() < 1e-6 && (a - s.optimal_length).abs() < 1e-3,
+                (a - b).abs() < 1e-6 && (a - s.optimal_length).abs() <= 1e-4f64.max(1e-5 * a),
                 "{map}: {:?} -> {:?}: ours {a}, pathfinding {b}, optimal {}",
                 s.start,
                 s.goal,

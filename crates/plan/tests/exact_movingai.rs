@@ -37,18 +37,19 @@ fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
 }
 
 /// How far a found length may be from the printed optimum: 1e-4, or 0.005 where the file
-/// prints two decimals, and never less than half a unit in the sixth significant digit. Many
+/// prints two decimals, and never less than one unit in the sixth significant digit. Many
 /// `.scen` files print lengths with C's `%g` (six significant digits), so a length above 100 is
-/// only known to ±5e-4: `8room_000.map.scen` line 1940 prints 776.784 for 460 + 224·√2 =
-/// 776.78384, 1.6e-4 away.
+/// known only to the 0.001 digit: `8room_000.map.scen` line 1940 prints 776.784 for
+/// 460 + 224·√2 = 776.78384, 1.6e-4 away; and their generator sometimes truncates the sixth
+/// digit rather than rounding it (294.764 for 294.76450), hence a whole unit, not a half.
 fn tolerance(optimal: f64, decimals: usize) -> f64 {
-    let six_significant = if optimal > 0.0 {
-        0.5 * 10f64.powi(optimal.log10().floor() as i32 - 5)
+    let sixth_digit = if optimal > 0.0 {
+        10f64.powi(optimal.log10().floor() as i32 - 5)
     } else {
         0.0
     };
     let printed = if decimals == 2 { 0.005 } else { 0.0 };
-    1e-4f64.max(six_significant).max(printed) * (1.0 + 1e-9)
+    1e-4f64.max(sixth_digit).max(printed) * (1.0 + 1e-9)
 }
 
 #[test]
@@ -56,7 +57,8 @@ fn tolerance_follows_the_printed_precision() {
     assert_eq!(tolerance(5.65685, 5), 1e-4 * (1.0 + 1e-9));
     assert_eq!(tolerance(31.3137085, 8), 1e-4 * (1.0 + 1e-9));
     assert_eq!(tolerance(12.34, 2), 0.005 * (1.0 + 1e-9));
-    assert!((tolerance(776.784, 3) - 5e-4).abs() < 1e-12);
+    assert!((tolerance(776.784, 3) - 1e-3).abs() < 1e-12);
+    assert!((294.76450199f64 - 294.764).abs() <= tolerance(294.764, 3));
 }
 
 #[test]
