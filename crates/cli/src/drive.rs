@@ -1,12 +1,488 @@
-//! `antnav drive`: drive the simulated robot with a constant command.
+//! `antnav drive`: drive the simulated robot with a constant command or a command script and
+//! print the trajectory summary and the energy drawn.
+//!
+//! A script (`--script FILE`) has one `t v omega` line per command change (s, m/s, rad/s;
+//! `#` starts a comment); each command holds from its time until the next line's, the robot
+//! stands still before the first.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use antnav_sim::{DriveCommand, Sim, SimConfig, SimObserver, SimStep, TrajectorySummary};
+use antnav_world::World;
+use anyhow::{Context, Result, bail};
+use nalgebra::{Isometry2, Vector2};
+use serde_json::json;
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Human-readable text.
+    Text,
+    /// JSON on stdout.
+    Json,
+}
 
 /// Flags of `antnav drive`.
 #[derive(Debug, clap::Args)]
-pub struct DriveArgs {}
+pub struct DriveArgs {
+    /// World file (TOML, see worlds/).
+    #[arg(long)]
+    world: PathBuf,
+    /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
+    #[arg(long, default_value = "robots/turtlebot3_burger.urdf")]
+    robot: PathBuf,
+    /// Constant command `V,OMEGA`: forward speed m/s, yaw rate rad/s.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        conflicts_with = "script",
+        required_unless_present = "script"
+    )]
+    cmd: Option<String>,
+    /// Command script: lines `t v omega` (s, m/s, rad/s).
+    #[arg(long)]
+    script: Option<PathBuf>,
+    /// Simulated duration, s.
+    #[arg(long = "for", value_name = "SECONDS", allow_hyphen_values = true)]
+    for_s: String,
+    /// Start pose `X,Y,YAW`: m, m, rad. Default: the centre of the world's bounds, heading +x.
+    #[arg(long, allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Physics rate, Hz.
+    #[arg(long, default_value_t = 200.0)]
+    physics_hz: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+}
+
+/// Parses `A,B,...` into exactly `N` finite numbers.
+fn parse_numbers<const N: usize>(flag: &str, text: &str, shape: &str) -> Result<[f64; N]> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        bail!("--{flag} `{text}`: expected {shape}");
+    }
+    let mut values = [0.0; N];
+    for (value, part) in values.iter_mut().zip(&parts) {
+        *value = part
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .with_context(|| {
+                format!("--{flag} `{text}`: `{part}` is not a finite number (expected {shape})")
+            })?;
+    }
+    Ok(values)
+}
+
+/// Parses `--for`: a positive, finite number of seconds.
+fn parse_duration(text: &str) -> Result<f64> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => {
+            bail!("--for `{text}`: the duration must be a positive number of seconds, got {v}")
+        }
+        Err(_) => bail!("--for `{text}`: not a number of seconds"),
+    }
+}
+
+/// One script line: from `t_s` on, drive `(v_m_s, omega_rad_s)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScriptLine {
+    t_s: f64,
+    v_m_s: f64,
+    omega_rad_s: f64,
+}
+
+/// Parses a command script; `name` labels errors as `name:line`.
+fn parse_script(text: &str, name: &str) -> Result<Vec<ScriptLine>> {
+    let mut lines: Vec<ScriptLine> = Vec::new();
+    for (index, raw) in text.lines().enumerate() {
+        let line_no = index + 1;
+        let content = raw.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = content.split_whitespace().collect();
+        let [t, v, omega] = fields[..] else {
+            bail!("{name}:{line_no}: expected `t v omega` (s, m/s, rad/s), found `{content}`");
+        };
+        let number = |field: &str, what: &str| -> Result<f64> {
+            field
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .with_context(|| {
+                    format!("{name}:{line_no}: {what} `{field}` is not a finite number")
+                })
+        };
+        let parsed = ScriptLine {
+            t_s: number(t, "t")?,
+            v_m_s: number(v, "v")?,
+            omega_rad_s: number(omega, "omega")?,
+        };
+        if parsed.t_s < 0.0 {
+            bail!("{name}:{line_no}: t = {} s is negative", parsed.t_s);
+        }
+        if let Some(previous) = lines.last()
+            && parsed.t_s <= previous.t_s
+        {
+            bail!(
+                "{name}:{line_no}: t = {} s does not come after the previous line's {} s",
+                parsed.t_s,
+                previous.t_s
+            );
+        }
+        lines.push(parsed);
+    }
+    if lines.is_empty() {
+        bail!("{name}: the script has no command lines");
+    }
+    Ok(lines)
+}
+
+/// The script's command at time `t_s`.
+fn script_command(lines: &[ScriptLine], t_s: f64) -> DriveCommand {
+    // A tiny tolerance so a line at t = 0.3 applies to the step that starts at 0.3 s even when
+    // steps × dt rounds just below it.
+    match lines.iter().rev().find(|l| l.t_s <= t_s + 1e-9) {
+        Some(l) => DriveCommand::Unicycle {
+            v_m_s: l.v_m_s,
+            omega_rad_s: l.omega_rad_s,
+        },
+        None => DriveCommand::STOP,
+    }
+}
+
+/// Collects the summary plus the first contact.
+struct Collector {
+    summary: TrajectorySummary,
+    first_contact_s: Option<f64>,
+}
+
+impl SimObserver for Collector {
+    fn on_step(&mut self, step: &SimStep) {
+        self.summary.on_step(step);
+        if self.first_contact_s.is_none() && !step.contacts.is_empty() {
+            self.first_contact_s = Some(step.time_s);
+        }
+    }
+}
+
+/// Everything the run reports.
+struct Report {
+    world: String,
+    robot: String,
+    physics_hz: f64,
+    start: Isometry2<f64>,
+    collector: Collector,
+    last: Option<SimStep>,
+}
 
 /// Runs `antnav drive`.
-pub fn run(_args: &DriveArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("the simulator is not part of this build yet")
+pub fn run(args: &DriveArgs) -> Result<ExitCode> {
+    let report = simulate(args)?;
+    match args.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&to_json(&report))?),
+        Format::Text => print_text(&report),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn simulate(args: &DriveArgs) -> Result<Report> {
+    let duration_s = parse_duration(&args.for_s)?;
+    if !(args.physics_hz.is_finite() && args.physics_hz >= 1.0) {
+        bail!(
+            "--physics-hz {}: must be a rate of at least 1 Hz",
+            args.physics_hz
+        );
+    }
+    let command: Box<dyn Fn(f64) -> DriveCommand> = match (&args.cmd, &args.script) {
+        (Some(cmd), _) => {
+            let [v_m_s, omega_rad_s] = parse_numbers::<2>("cmd", cmd, "V,OMEGA in m/s and rad/s")?;
+            Box::new(move |_| DriveCommand::Unicycle { v_m_s, omega_rad_s })
+        }
+        (None, Some(path)) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read script {}", path.display()))?;
+            let lines = parse_script(&text, &path.display().to_string())?;
+            Box::new(move |t| script_command(&lines, t))
+        }
+        (None, None) => bail!("give --cmd V,OMEGA or --script FILE"),
+    };
+    // The world's error names the file and carries the cause in its message.
+    let world = World::from_file(&args.world).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let model = antnav_robot::load_urdf_file(&args.robot)?;
+    let start = match &args.start {
+        Some(text) => {
+            let [x, y, yaw] = parse_numbers::<3>("start", text, "X,Y,YAW in m, m, rad")?;
+            Isometry2::new(Vector2::new(x, y), yaw)
+        }
+        None => Isometry2::new(
+            (world.bounds.min_m.coords + world.bounds.max_m.coords) / 2.0,
+            0.0,
+        ),
+    };
+    let config = SimConfig {
+        physics_hz: args.physics_hz,
+        ..SimConfig::default()
+    };
+    let mut sim = Sim::new(&world, &model, start, config).map_err(|e| match e {
+        antnav_sim::SimError::StartInCollision { .. } => {
+            anyhow::anyhow!(
+                "{e} (start at {}; choose another with --start X,Y,YAW)",
+                describe_pose(&start)
+            )
+        }
+        other => anyhow::Error::new(other),
+    })?;
+    let mut collector = Collector {
+        summary: TrajectorySummary::new(start),
+        first_contact_s: None,
+    };
+    let last = sim.run(duration_s, command, &mut collector);
+    Ok(Report {
+        world: display_name(&args.world),
+        robot: display_name(&args.robot),
+        physics_hz: args.physics_hz,
+        start,
+        collector,
+        last,
+    })
+}
+
+fn display_name(path: &Path) -> String {
+    path.display().to_string()
+}
+
+fn describe_pose(pose: &Isometry2<f64>) -> String {
+    format!(
+        "({:.3} m, {:.3} m, {:.3} rad)",
+        pose.translation.x,
+        pose.translation.y,
+        pose.rotation.angle()
+    )
+}
+
+fn to_json(report: &Report) -> serde_json::Value {
+    let s = &report.collector.summary;
+    let end = s.end.unwrap_or(report.start);
+    let last = report.last.as_ref();
+    json!({
+        "world": report.world,
+        "robot": report.robot,
+        "physics_hz": report.physics_hz,
+        "steps": s.steps,
+        "duration_s": s.duration_s,
+        "start": {"x_m": report.start.translation.x, "y_m": report.start.translation.y, "yaw_rad": report.start.rotation.angle()},
+        "end": {"x_m": end.translation.x, "y_m": end.translation.y, "yaw_rad": end.rotation.angle()},
+        "distance_m": s.distance_m,
+        "turned_rad": s.turned_rad,
+        "mean_speed_m_s": s.mean_speed_m_s(),
+        "max_speed_m_s": s.max_speed_m_s,
+        "final_speed_m_s": last.map_or(0.0, |l| l.twist.forward_m_s),
+        "final_yaw_rate_rad_s": last.map_or(0.0, |l| l.twist.yaw_rate_rad_s),
+        "contact_steps": s.contact_steps,
+        "first_contact_s": report.collector.first_contact_s,
+        "obstacles_touched": s.obstacles_touched,
+        "in_contact_at_end": last.is_some_and(|l| !l.contacts.is_empty()),
+        "energy_j": s.energy_j,
+        "mean_power_w": s.mean_power_w(),
+        "max_power_w": s.max_power_w,
+    })
+}
+
+fn print_text(report: &Report) {
+    let s = &report.collector.summary;
+    let end = s.end.unwrap_or(report.start);
+    println!(
+        "world {}  robot {}  physics {} Hz  {} steps, {:.3} s",
+        report.world, report.robot, report.physics_hz, s.steps, s.duration_s
+    );
+    println!("start {}", describe_pose(&report.start));
+    println!("end   {}", describe_pose(&end));
+    println!(
+        "distance {:.3} m  turned {:.3} rad  mean speed {:.4} m/s  max speed {:.4} m/s",
+        s.distance_m,
+        s.turned_rad,
+        s.mean_speed_m_s(),
+        s.max_speed_m_s
+    );
+    match report.collector.first_contact_s {
+        None => println!("contacts none"),
+        Some(t) => println!(
+            "contacts {} steps, first at {t:.3} s, obstacles {:?}{}",
+            s.contact_steps,
+            s.obstacles_touched,
+            if report.last.as_ref().is_some_and(|l| !l.contacts.is_empty()) {
+                ", touching at the end"
+            } else {
+                ""
+            }
+        ),
+    }
+    println!(
+        "energy {:.3} J  mean power {:.3} W  max power {:.3} W",
+        s.energy_j,
+        s.mean_power_w(),
+        s.max_power_w
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commands_and_durations_parse_or_say_why_not() {
+        assert_eq!(
+            parse_numbers::<2>("cmd", "0.2, -1.5", "V,OMEGA").ok(),
+            Some([0.2, -1.5])
+        );
+        let err = parse_numbers::<2>("cmd", "0.2", "V,OMEGA in m/s and rad/s")
+            .err()
+            .map(|e| e.to_string());
+        assert_eq!(
+            err.as_deref(),
+            Some("--cmd `0.2`: expected V,OMEGA in m/s and rad/s")
+        );
+        let err = parse_numbers::<2>("cmd", "fast,0", "V,OMEGA")
+            .err()
+            .map(|e| format!("{e:#}"));
+        assert_eq!(
+            err.as_deref(),
+            Some("--cmd `fast,0`: `fast` is not a finite number (expected V,OMEGA)")
+        );
+        assert!(parse_numbers::<2>("cmd", "inf,0", "V,OMEGA").is_err());
+        assert_eq!(parse_duration("5").ok(), Some(5.0));
+        let err = parse_duration("-1").err().map(|e| e.to_string());
+        assert_eq!(
+            err.as_deref(),
+            Some("--for `-1`: the duration must be a positive number of seconds, got -1")
+        );
+        assert!(
+            parse_duration("0").is_err()
+                && parse_duration("soon").is_err()
+                && parse_duration("NaN").is_err()
+        );
+    }
+
+    #[test]
+    fn scripts_parse_with_file_and_line_in_errors() {
+        let lines =
+            parse_script("# route\n0 0.2 0\n\n2.5 0 1.0  # spin\n", "r.txt").unwrap_or_default();
+        assert_eq!(lines.len(), 2);
+        assert_eq!(
+            script_command(&lines, 1.0),
+            DriveCommand::Unicycle {
+                v_m_s: 0.2,
+                omega_rad_s: 0.0
+            }
+        );
+        assert_eq!(
+            script_command(&lines, 2.5),
+            DriveCommand::Unicycle {
+                v_m_s: 0.0,
+                omega_rad_s: 1.0
+            }
+        );
+        let late = parse_script("1 0.2 0\n", "r.txt").unwrap_or_default();
+        assert_eq!(script_command(&late, 0.5), DriveCommand::STOP);
+        let err = |text: &str| {
+            parse_script(text, "r.txt")
+                .err()
+                .map(|e| format!("{e:#}"))
+                .unwrap_or_default()
+        };
+        assert_eq!(
+            err("0 0.2\n"),
+            "r.txt:1: expected `t v omega` (s, m/s, rad/s), found `0 0.2`"
+        );
+        assert_eq!(
+            err("0 0.2 0\n1 x 0\n"),
+            "r.txt:2: v `x` is not a finite number"
+        );
+        assert_eq!(
+            err("1 0 0\n1 0 0\n"),
+            "r.txt:2: t = 1 s does not come after the previous line's 1 s"
+        );
+        assert_eq!(err("-1 0 0\n"), "r.txt:1: t = -1 s is negative");
+        assert_eq!(err("# nothing\n"), "r.txt: the script has no command lines");
+    }
+
+    fn repo(relative: &str) -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(relative)
+    }
+
+    fn args(
+        world: &str,
+        cmd: Option<&str>,
+        script: Option<PathBuf>,
+        for_s: &str,
+        start: Option<&str>,
+    ) -> DriveArgs {
+        DriveArgs {
+            world: repo(world),
+            robot: repo("robots/turtlebot3_burger.urdf"),
+            cmd: cmd.map(str::to_owned),
+            script,
+            for_s: for_s.to_owned(),
+            start: start.map(str::to_owned),
+            physics_hz: 200.0,
+            format: Format::Json,
+        }
+    }
+
+    /// Along the office corridor at 0.2 m/s for 2 s: the motor-limited 0.1966 m/s, no contact.
+    #[test]
+    fn drives_the_office_corridor() {
+        let report = simulate(&args(
+            "worlds/office_10x8.toml",
+            Some("0.2,0"),
+            None,
+            "2",
+            Some("0.6,4.25,0"),
+        ));
+        let report = report.unwrap_or_else(|e| panic!("{e:#}"));
+        let json = to_json(&report);
+        assert_eq!(json["steps"], 400);
+        let end_x = json["end"]["x_m"].as_f64().unwrap_or(f64::NAN);
+        assert!(end_x > 0.6 + 0.37 && end_x < 0.6 + 0.40, "{json}");
+        assert!(
+            (json["final_speed_m_s"].as_f64().unwrap_or(0.0) - 0.1966).abs() < 5e-4,
+            "{json}"
+        );
+        assert_eq!(json["contact_steps"], 0);
+        assert!(json["energy_j"].as_f64().unwrap_or(0.0) > 2.0 * 1.1544);
+    }
+
+    #[test]
+    fn bad_inputs_are_clear_errors() {
+        let err = |a: DriveArgs| {
+            simulate(&a)
+                .err()
+                .map(|e| format!("{e:#}"))
+                .unwrap_or_default()
+        };
+        let office = "worlds/office_10x8.toml";
+        assert!(
+            err(args("worlds/absent.toml", Some("0.2,0"), None, "1", None)).contains("absent.toml")
+        );
+        let mut no_robot = args(office, Some("0.2,0"), None, "1", None);
+        no_robot.robot = repo("robots/absent.urdf");
+        assert!(err(no_robot).contains("absent.urdf"));
+        assert!(err(args(office, Some("0.2"), None, "1", None)).starts_with("--cmd `0.2`"));
+        assert!(err(args(office, Some("0.2,0"), None, "-3", None)).starts_with("--for `-3`"));
+        let missing_script = args(office, None, Some(repo("scripts/absent.txt")), "1", None);
+        assert!(err(missing_script).starts_with("cannot read script"));
+        // (0, 0) is inside the office's corner walls.
+        let msg = err(args(office, Some("0.2,0"), None, "1", Some("0,0,0")));
+        assert!(
+            msg.contains("overlaps obstacle") && msg.contains("--start"),
+            "{msg}"
+        );
+    }
 }

@@ -15,18 +15,18 @@ pub fn motor_sidecar_path(urdf_path: &Path) -> PathBuf {
 
 /// Reads a motor sidecar file.
 pub fn load_motor_constants(path: &Path) -> Result<MotorConstants, RobotError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+    let text = std::fs::read_to_string(path).map_err(|error| RobotError::Io {
         path: path.to_owned(),
-        source,
+        error,
     })?;
     MotorConstants::from_toml_str(&text, &path.display().to_string())
 }
 
 /// Reads a URDF file and its motor sidecar ([`motor_sidecar_path`]) into a model.
 pub fn load_urdf_file(urdf_path: &Path) -> Result<DiffDriveModel, RobotError> {
-    let text = std::fs::read_to_string(urdf_path).map_err(|source| RobotError::Io {
+    let text = std::fs::read_to_string(urdf_path).map_err(|error| RobotError::Io {
         path: urdf_path.to_owned(),
-        source,
+        error,
     })?;
     let motor = load_motor_constants(&motor_sidecar_path(urdf_path))?;
     DiffDriveModel::from_urdf_str(&text, &urdf_path.display().to_string(), motor)
