@@ -237,7 +237,7 @@ fn standing_still_draws_the_standby_power_only() {
     }
 }
 
-/// At constant 0.2 m/s (0.1966 m/s reached) the power settles at 1.2083 W (standby 1.1544 W plus
+/// At constant 0.2 m/s (0.1966 m/s reached) the power settles at 1.2079 W (standby 1.1544 W plus
 /// 0.027 W per motor) and stays within a 1e-6 W band over 1–5 s.
 #[test]
 fn power_is_steady_at_constant_speed() {
@@ -249,7 +249,7 @@ fn power_is_steady_at_constant_speed() {
             (lo.min(s.power_w), hi.max(s.power_w))
         });
     assert!(hi - lo < 1e-6, "band {lo}..{hi} W");
-    assert!((lo - 1.2083).abs() < 5e-4, "{lo}");
+    assert!((lo - 1.2079).abs() < 1e-4, "{lo}");
     // Each motor's share is U·i with i from the torque-speed line.
     let w = &steps[999].wheels[0];
     assert!((w.power_w - (11.1 * 0.052 + w.voltage_v * w.current_a)).abs() < 1e-12);
