@@ -64,23 +64,24 @@ pub enum DepositRule {
     BestSoFar,
 }
 
-/// How the transition weights `τ^α η^β` are evaluated. A performance choice only: both modes
-/// compute the same expression and give bit-identical results.
+/// How `ln η` of the transition weights `τ^α η^β` is evaluated. A performance choice only:
+/// both modes compute the same expression and give bit-identical results.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum WeightCache {
     /// `auto`: `table` on maps of at most [`WeightCache::TABLE_MAX_CELLS`] cells, else
     /// `on-demand`. The default.
     #[default]
     Auto,
-    /// `table`: every edge's weight once per iteration (fast on small maps).
+    /// `table`: memoised per iteration and (cell, variant) (fast on small maps, where ants
+    /// revisit cells; the memo is cleared every iteration).
     Table,
-    /// `on-demand`: weights of the candidates at each step (fast on large maps, where ants
-    /// see a small part of the map).
+    /// `on-demand`: computed for the candidates at each step (fast on large maps, where
+    /// clearing a memo would cost more than the ants save).
     OnDemand,
 }
 
 impl WeightCache {
-    /// The largest map (cells) on which `auto` builds tables.
+    /// The largest map (cells) on which `auto` memoises.
     pub const TABLE_MAX_CELLS: usize = 128 * 128;
 }
 
