@@ -6,9 +6,9 @@ use antnav_grid::OccupancyGrid;
 use antnav_grid::io::{matrix, movingai, ros};
 use anyhow::Result;
 
-/// Reads `path` by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, anything else
-/// (`.txt`, `.m`, ...) the 0/1 matrix text of the ACO literature. Reader errors already name the
-/// file and line.
+/// Reads `path` by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml` an
+/// antnav world file (rasterised at its resolution, not inflated), anything else (`.txt`, `.m`,
+/// ...) the 0/1 matrix text of the ACO literature. Reader errors already name the file and line.
 pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
     let ext = path
         .extension()
@@ -18,6 +18,7 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
     Ok(match ext.as_str() {
         "map" => movingai::read_map(path)?,
         "yaml" | "yml" => ros::read_map_yaml(path)?,
+        "toml" => antnav_world::World::from_file(path)?.rasterise()?,
         _ => matrix::read_matrix(path)?,
     })
 }

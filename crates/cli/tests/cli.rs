@@ -1,5 +1,8 @@
 //! End-to-end tests of the `antnav` binary: exit codes, JSON shape and error messages.
 
+// Test code: a failed unwrap is a failed test, with its message.
+#![allow(clippy::unwrap_used)]
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
