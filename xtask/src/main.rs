@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -78,15 +78,25 @@ fn movingai(dir: Option<PathBuf>) -> Result<()> {
         }
     }
     if !failed.is_empty() {
-        bail!("MovingAI scenarios did not all match: {}", failed.join(", "));
+        bail!(
+            "MovingAI scenarios did not all match: {}",
+            failed.join(", ")
+        );
     }
-    println!("MovingAI: every scenario of {} files matched with astar and dijkstra", scens.len());
+    println!(
+        "MovingAI: every scenario of {} files matched with astar and dijkstra",
+        scens.len()
+    );
     Ok(())
 }
 
 fn bench(crates: &[String]) -> Result<()> {
     let default = ["antnav-plan", "antnav-world", "antnav-sim"].map(String::from);
-    let crates = if crates.is_empty() { &default[..] } else { crates };
+    let crates = if crates.is_empty() {
+        &default[..]
+    } else {
+        crates
+    };
     for krate in crates {
         run(cargo().args(["bench", "--package", krate]))?;
     }
