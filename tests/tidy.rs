@@ -1,0 +1,97 @@
+//! Tidy checks that keep the architecture's invariants true (ARCHITECTURE.md): which crate may
+//! depend on what, no clocks or global RNGs in algorithm crates, a `//!` line on every module, no
+//! stray `todo!`/`unimplemented!`/`dbg!`.
+
+// Test code: a failed unwrap is a failed test, with its message.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+
+use antnav_e2e::repo_root;
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            if path.file_name().is_some_and(|n| n == "target") {
+                continue;
+            }
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+fn crate_sources(krate: &str) -> Vec<(PathBuf, String)> {
+    let mut files = Vec::new();
+    rust_files(
+        &repo_root().join("crates").join(krate).join("src"),
+        &mut files,
+    );
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            (p, text)
+        })
+        .collect()
+}
+
+const CRATES: [&str; 6] = ["grid", "plan", "world", "robot", "sim", "cli"];
+
+#[test]
+fn heavy_dependencies_stay_in_their_crates() {
+    let allowed: [(&str, &[&str]); 3] = [
+        ("rapier2d", &["sim"]),
+        ("parry2d", &["world", "sim"]),
+        ("urdf-rs", &["robot"]),
+    ];
+    for krate in CRATES {
+        let manifest =
+            std::fs::read_to_string(repo_root().join("crates").join(krate).join("Cargo.toml"))
+                .unwrap();
+        for (dep, owners) in allowed {
+            let uses = manifest.lines().any(|l| {
+                l.trim_start().starts_with(&format!("{dep}."))
+                    || l.trim_start().starts_with(&format!("{dep} ="))
+            });
+            assert!(
+                !uses || owners.contains(&krate),
+                "crates/{krate} depends on {dep}, which only {owners:?} may"
+            );
+        }
+    }
+}
+
+#[test]
+fn algorithm_crates_read_no_clock_and_use_no_global_rng() {
+    for krate in ["grid", "plan", "world", "robot", "sim"] {
+        for (path, text) in crate_sources(krate) {
+            for banned in ["Instant::now", "SystemTime", "thread_rng", "rand::rng()"] {
+                assert!(!text.contains(banned), "{} uses {banned}", path.display());
+            }
+        }
+    }
+}
+
+#[test]
+fn every_module_has_a_doc_line_and_no_placeholders() {
+    for krate in CRATES {
+        for (path, text) in crate_sources(krate) {
+            assert!(
+                text.trim_start().starts_with("//!"),
+                "{} has no `//!` module doc",
+                path.display()
+            );
+            for banned in ["todo!(", "unimplemented!(", "dbg!("] {
+                assert!(
+                    !text.contains(banned),
+                    "{} contains {banned}",
+                    path.display()
+                );
+            }
+        }
+    }
+}
