@@ -241,6 +241,15 @@ impl<'a> Transition<'a> {
                         let d2 = delta2_from_factor(self.delta2_factor, self.topo.d_st, d_jt);
                         (1.0 - d2, d2)
                     }
+                    DeltaRule::AdaptiveExponent => {
+                        let d2 = super::schedule::delta2_exponent_from_factor(
+                            self.delta2_factor,
+                            self.topo.d_st,
+                            d_jt,
+                        );
+                        (1.0 - d2, d2)
+                    }
+                    DeltaRule::AdaptiveIteration => (1.0 - self.delta2_factor, self.delta2_factor),
                     DeltaRule::Fixed => (delta1, delta2),
                 };
                 let theta = match turn {

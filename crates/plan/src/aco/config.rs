@@ -43,9 +43,23 @@ pub enum TurnAngle {
 /// How δ1 and δ2 of Eq. 12 are set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DeltaRule {
-    /// `adaptive`: δ2 from Eq. 13 per iteration and candidate, δ1 = 1 − δ2. The default.
-    #[default]
+    /// `adaptive`: Eq. 13 read as a product, `δ2 = e^((k−K)/K) · (d_ST − d_jT)/d_ST` per
+    /// iteration and candidate, δ1 = 1 − δ2. δ2 is 0 at S, so near S the heuristic has no pull
+    /// towards T (the `aco_table` bench: IEACO hits the optimum in 1 of 160 runs).
     Adaptive,
+    /// `adaptive-exponent`: Eq. 13 read with the position factor inside the exponent (the
+    /// extracted "δ 2 = e k K K d S T d i T d S T" cannot tell a product from an exponent),
+    /// `δ2 = exp(((k−K)/K) · (d_ST − d_jT)/d_ST)`, δ1 = 1 − δ2: between e^−1 and 1, equal to
+    /// 1 at S and rising with k everywhere ("As iterations progress, the value of δ2
+    /// gradually increases", Sec. 4.4), so the target distance steers from the first step
+    /// ("helping to enhance the goal-oriented nature of the search"). The default: on the
+    /// `aco_table` bench it lifts IEACO from 1 to 21 optimum hits in 160 runs (16 map × rule
+    /// cases × 10 seeds) over `adaptive`.
+    #[default]
+    AdaptiveExponent,
+    /// `adaptive-iteration`: Eq. 13's iteration factor alone, `δ2 = e^((k−K)/K)` (e^−1 at
+    /// k = 0, 1 at k = K), δ1 = 1 − δ2, the same for every candidate.
+    AdaptiveIteration,
     /// `fixed`: the configured `delta1` and `delta2` (Table 5: 0.1 and 0.9).
     Fixed,
 }
@@ -313,8 +327,16 @@ impl AcoConfig {
             "delta-rule" => {
                 self.delta_rule = match v {
                     "adaptive" => DeltaRule::Adaptive,
+                    "adaptive-exponent" => DeltaRule::AdaptiveExponent,
+                    "adaptive-iteration" => DeltaRule::AdaptiveIteration,
                     "fixed" => DeltaRule::Fixed,
-                    _ => return Err(bad_choice("delta-rule", v, "adaptive, fixed")),
+                    _ => {
+                        return Err(bad_choice(
+                            "delta-rule",
+                            v,
+                            "adaptive, adaptive-exponent, adaptive-iteration, fixed",
+                        ));
+                    }
                 }
             }
             "delta1" => self.delta1 = parse_f64("delta1", v)?,

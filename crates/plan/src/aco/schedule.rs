@@ -58,6 +58,15 @@ pub fn delta2_from_factor(factor: f64, d_st_cells: f64, d_jt_cells: f64) -> f64 
     (factor * (d_st - d_jt_cells) / d_st).clamp(0.0, 1.0)
 }
 
+/// Eq. 13 in the `adaptive-exponent` reading, from the iteration factor `f = e^((k − K)/K)`:
+/// `δ2 = exp(((k − K)/K) · (d_ST − d_jT)/d_ST) = f^((d_ST − d_jT)/d_ST)`, the position factor
+/// clamped to [0, 1]: 1 at S, `e^((k − K)/K)` at T, rising with k.
+pub fn delta2_exponent_from_factor(factor: f64, d_st_cells: f64, d_jt_cells: f64) -> f64 {
+    let d_st = d_st_cells.max(1.0);
+    let position = ((d_st - d_jt_cells) / d_st).clamp(0.0, 1.0);
+    factor.powf(position)
+}
+
 /// Eq. 14, as printed: `ρ(k) = ρ (1 + k/K)` for `k < until·K` (the paper's `until` = 0.8),
 /// else ρ. [`crate::aco::AcoConfig::validate`] keeps `ρ (1 + until) < 1`.
 pub fn rho_at(rho: f64, k: f64, big_k: f64, until: f64) -> f64 {
@@ -149,6 +158,24 @@ mod tests {
         close(delta2_at(0.0, 100.0, d_st, d_st / 2.0), 0.5 / E);
         // Farther than S: clamped to 0.
         assert_eq!(delta2_at(50.0, 100.0, d_st, d_st + 3.0), 0.0);
+    }
+
+    #[test]
+    fn delta2_in_the_exponent_reading_is_1_at_the_start_and_rises_with_k() {
+        let d_st = 19.0 * SQRT_2;
+        let f = |k: f64| delta2_factor(k, 100.0);
+        // At S the exponent is 0 whatever k.
+        close(delta2_exponent_from_factor(f(0.0), d_st, d_st), 1.0);
+        // At T it is the iteration factor: e^−1 at k = 0, 1 at k = K.
+        close(delta2_exponent_from_factor(f(0.0), d_st, 0.0), 1.0 / E);
+        close(delta2_exponent_from_factor(f(100.0), d_st, 0.0), 1.0);
+        // Half way at k = 50: exp(−0.5 · 0.5).
+        close(
+            delta2_exponent_from_factor(f(50.0), d_st, d_st / 2.0),
+            (-0.25f64).exp(),
+        );
+        // Farther than S: the position factor is clamped at 0.
+        close(delta2_exponent_from_factor(f(10.0), d_st, d_st + 3.0), 1.0);
     }
 
     #[test]
