@@ -8,7 +8,7 @@ mod request;
 
 pub use request::{
     Budget, Convergence, IterationSnapshot, IterationStats, NoopObserver, PlanError, PlanObserver,
-    PlanOutcome, PlanRequest, PlanStats, Planner, validate_request,
+    PlanOutcome, PlanRequest, PlanStats, Planner, check_endpoints, validate_request,
 };
 
 pub mod aco;

@@ -235,9 +235,8 @@ pub trait Planner: Send + Sync {
     ) -> Result<PlanOutcome, PlanError>;
 }
 
-/// Checks bounds and occupancy of start and goal, and that the goal is reachable, before a
-/// planner spends its budget.
-pub fn validate_request(request: &PlanRequest<'_>) -> Result<(), PlanError> {
+/// Checks bounds and occupancy of start and goal (the first part of [`validate_request`]).
+pub fn check_endpoints(request: &PlanRequest<'_>) -> Result<(), PlanError> {
     let g = request.grid;
     let (width, height) = (g.width(), g.height());
     if !g.contains_coord(request.start) {
@@ -262,6 +261,14 @@ pub fn validate_request(request: &PlanRequest<'_>) -> Result<(), PlanError> {
     if !g.is_free(request.goal) {
         return Err(PlanError::GoalOccupied { cell: request.goal });
     }
+    Ok(())
+}
+
+/// Checks bounds and occupancy of start and goal, and that the goal is reachable, before a
+/// planner spends its budget.
+pub fn validate_request(request: &PlanRequest<'_>) -> Result<(), PlanError> {
+    check_endpoints(request)?;
+    let g = request.grid;
     if !reach::is_reachable(g, request.start, request.goal, request.diagonal) {
         return Err(PlanError::NoPath {
             start: request.start,

@@ -38,7 +38,9 @@ use std::sync::Mutex;
 use antnav_grid::{CellState, DiagonalRule, GridCoord, MOVES, OccupancyGrid, reach};
 
 use crate::metrics::{count_turns, path_length_m};
-use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats, Planner};
+use crate::{
+    PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats, Planner, check_endpoints,
+};
 
 /// How often (in expansions) the cancel flag is read.
 const CANCEL_CHECK_INTERVAL: u64 = 256;
@@ -372,35 +374,6 @@ impl GridSearch {
             },
         }
     }
-}
-
-/// The bounds and occupancy part of [`crate::validate_request`].
-fn check_endpoints(request: &PlanRequest<'_>) -> Result<(), PlanError> {
-    let g = request.grid;
-    let (width, height) = (g.width(), g.height());
-    if !g.contains_coord(request.start) {
-        return Err(PlanError::StartOutOfBounds {
-            cell: request.start,
-            width,
-            height,
-        });
-    }
-    if !g.contains_coord(request.goal) {
-        return Err(PlanError::GoalOutOfBounds {
-            cell: request.goal,
-            width,
-            height,
-        });
-    }
-    if !g.is_free(request.start) {
-        return Err(PlanError::StartOccupied {
-            cell: request.start,
-        });
-    }
-    if !g.is_free(request.goal) {
-        return Err(PlanError::GoalOccupied { cell: request.goal });
-    }
-    Ok(())
 }
 
 fn no_path(request: &PlanRequest<'_>) -> PlanError {
