@@ -246,7 +246,7 @@ impl AcoConfig {
             alpha_offset: 1.1,
             multi_objective_heuristic: false,
             turn_angle: TurnAngle::HeadingChange,
-            delta_rule: DeltaRule::Adaptive,
+            delta_rule: DeltaRule::AdaptiveExponent,
             delta1: 0.1,
             delta2: 0.9,
             angle_weight: 1.0,
