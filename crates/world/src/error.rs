@@ -16,7 +16,7 @@ pub enum WorldError {
         /// The file.
         file: String,
         /// The operating system's error.
-        #[source]
+        // In the message, not repeated as a `source()`: printing the chain would say it twice.
         error: std::io::Error,
     },
     /// Malformed TOML, not tied to one field.
@@ -51,7 +51,7 @@ pub enum WorldError {
         /// The field naming the map file.
         field: String,
         /// The map reader's error, which names the map file.
-        #[source]
+        // In the message, not repeated as a `source()`: printing the chain would say it twice.
         error: Box<MapError>,
     },
     /// An obstacle of a world built in code is invalid.

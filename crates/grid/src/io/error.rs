@@ -15,7 +15,7 @@ pub enum MapError {
         /// What was being done ("cannot read", "cannot write", ...).
         action: &'static str,
         /// The operating system's error.
-        #[source]
+        // In the message, not repeated as a `source()`: printing the chain would say it twice.
         error: std::io::Error,
     },
     /// A malformed line, not tied to one named field.
@@ -56,7 +56,7 @@ pub enum MapError {
         /// The file.
         file: String,
         /// Why the grid was rejected.
-        #[source]
+        // In the message, not repeated as a `source()`: printing the chain would say it twice.
         error: GridError,
     },
 }
