@@ -384,7 +384,8 @@ fn print_detail(
             return;
         }
     };
-    if grid.width() <= 160 && grid.height() <= 160 {
+    let small = grid.width() <= 160 && grid.height() <= 160;
+    if small {
         let mut on_path = vec![false; grid.len()];
         for &c in &o.path {
             on_path[grid.index(c)] = true;
@@ -433,14 +434,23 @@ fn print_detail(
     }
     println!("compute time   {:.6} s", compute_time_s);
     println!("path cells     {}", o.path.len());
-    let w = grid.width();
-    let h = grid.height();
-    let cells: Vec<String> = o
-        .path
-        .iter()
-        .map(|&c| paper_number_from_coord(w, h, c).map_or_else(|_| "?".into(), |n| n.to_string()))
-        .collect();
-    println!("path (Eq. 1 cell numbers) {}", cells.join(" "));
+    if small {
+        let (w, h) = (grid.width(), grid.height());
+        let cells: Vec<String> = o
+            .path
+            .iter()
+            .map(|&c| {
+                paper_number_from_coord(w, h, c).map_or_else(|_| "?".into(), |n| n.to_string())
+            })
+            .collect();
+        println!("path (Eq. 1 cell numbers) {}", cells.join(" "));
+    } else {
+        let [x0, y0] = grid.world_from_cell(start);
+        let [x1, y1] = grid.world_from_cell(goal);
+        println!(
+            "path           ({x0:.3}, {y0:.3}) m -> ({x1:.3}, {y1:.3}) m; --format json lists every point"
+        );
+    }
 }
 
 #[cfg(test)]
