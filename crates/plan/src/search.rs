@@ -2,7 +2,7 @@
 //!
 //! Both share one core ([`GridSearch`]): flat per-cell arrays indexed by the row-major cell
 //! index (a `u32` mark holding a generation stamp, the closed flag and the direction of the
-//! parent, and an f64 cost `g`), a binary heap of 16-byte `u128` keys with lazy deletion, a
+//! parent, and an f64 cost `g`), a binary min-heap of 16-byte `u128` keys with lazy deletion, a
 //! precomputed table of the moves each neighbourhood allows, and index offsets per move. The
 //! generation stamp lets the arrays be reused across queries without being cleared. Dijkstra is
 //! the same search with a zero heuristic.
@@ -30,8 +30,6 @@
 //! first runs the reachability check and reports `NoPath` when the goal is unreachable, exactly
 //! as validating first would have.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::f64::consts::SQRT_2;
 use std::sync::Mutex;
 
@@ -131,7 +129,104 @@ pub struct GridSearch {
     marks: Vec<u32>,
     g: Vec<f64>,
     generation: u32,
-    heap: BinaryHeap<Reverse<u128>>,
+    heap: MinHeap,
+}
+
+/// A binary min-heap of `u128` keys in a flat vector (root at 0, children of `i` at `2i + 1`
+/// and `2i + 2`). Keys are unique, so the order of pops is fully determined by the keys.
+/// `pop` moves the hole to the bottom choosing the smaller child without a data-dependent
+/// branch, then sifts the last key up (fewer comparisons than a classic sift-down).
+#[derive(Debug, Default)]
+struct MinHeap(Vec<u128>);
+
+impl MinHeap {
+    fn clear(&mut self) {
+        self.0.clear();
+    }
+
+    #[inline]
+    fn push(&mut self, key: u128) {
+        let v = &mut self.0;
+        let mut hole = v.len();
+        v.push(key);
+        while hole > 0 {
+            let parent = (hole - 1) / 2;
+            let p = v[parent];
+            if p <= key {
+                break;
+            }
+            v[hole] = p;
+            hole = parent;
+        }
+        v[hole] = key;
+    }
+
+    /// The smallest key, if any.
+    #[inline]
+    fn peek(&self) -> Option<u128> {
+        self.0.first().copied()
+    }
+
+    /// Removes and returns the smallest key.
+    #[inline]
+    fn pop(&mut self) -> Option<u128> {
+        let last = self.0.pop()?;
+        let v = &mut self.0[..];
+        let Some(&top) = v.first() else {
+            return Some(last);
+        };
+        let n = v.len();
+        let mut hole = 0;
+        let mut child = 1;
+        while child + 1 < n {
+            let c = child + usize::from(v[child + 1] < v[child]);
+            v[hole] = v[c];
+            hole = c;
+            child = 2 * hole + 1;
+        }
+        if child < n {
+            v[hole] = v[child];
+            hole = child;
+        }
+        while hole > 0 {
+            let parent = (hole - 1) / 2;
+            let p = v[parent];
+            if p <= last {
+                break;
+            }
+            v[hole] = p;
+            hole = parent;
+        }
+        v[hole] = last;
+        Some(top)
+    }
+
+    /// Replaces the smallest key by `key` and returns the old smallest, with one sift-down
+    /// (the same heap as a push then a pop). The heap must not be empty.
+    #[inline]
+    fn replace_top(&mut self, key: u128) -> u128 {
+        let v = &mut self.0[..];
+        let n = v.len();
+        let top = v[0];
+        let mut hole = 0;
+        let mut child = 1;
+        while child < n {
+            let c = if child + 1 < n {
+                child + usize::from(v[child + 1] < v[child])
+            } else {
+                child
+            };
+            let cv = v[c];
+            if key <= cv {
+                break;
+            }
+            v[hole] = cv;
+            hole = c;
+            child = 2 * hole + 1;
+        }
+        v[hole] = key;
+        top
+    }
 }
 
 /// The largest generation before the marks are cleared (the low 4 bits of a mark are taken).
@@ -257,7 +352,7 @@ impl GridSearch {
             let key = match pending.take() {
                 Some(key) => key,
                 None => match self.heap.pop() {
-                    Some(Reverse(key)) => key,
+                    Some(key) => key,
                     None => break,
                 },
             };
@@ -320,9 +415,9 @@ impl GridSearch {
                 let f = g_new + h(nx, ny);
                 let child = heap_key(f, g_new, n as u32);
                 match best_child {
-                    Some(best) if best < child => self.heap.push(Reverse(child)),
+                    Some(best) if best < child => self.heap.push(child),
                     Some(best) => {
-                        self.heap.push(Reverse(best));
+                        self.heap.push(best);
                         best_child = Some(child);
                     }
                     None => best_child = Some(child),
@@ -333,10 +428,8 @@ impl GridSearch {
             // it with the top (one sift instead of a push and a pop): keys are unique, so the
             // order is exactly that of push-then-pop, and a straight run skips the heap.
             if let Some(best) = best_child {
-                match self.heap.peek_mut() {
-                    Some(mut top) if top.0 < best => {
-                        pending = Some(std::mem::replace(&mut *top, Reverse(best)).0);
-                    }
+                match self.heap.peek() {
+                    Some(top) if top < best => pending = Some(self.heap.replace_top(best)),
                     _ => pending = Some(best),
                 }
             }
