@@ -111,6 +111,12 @@ fn a_full_ieaco_run_is_pinned() {
         let goal = coord_from_paper_number(w, h, (w * h) as u64).unwrap();
         let request = PlanRequest::new(&grid, start, goal);
         let outcome = planner.plan(&request, 1, &mut NoopObserver).unwrap();
+        println!(
+            "TMP {} {} {}",
+            outcome.stats.nodes_expanded,
+            outcome.stats.ants_failed,
+            outcome.path.len()
+        );
         got.push(fnv1a(&format!("{outcome:?}")));
     }
     println!("full {got:#x?}");

@@ -52,6 +52,19 @@ pub(crate) enum EtaModel {
 }
 
 impl EtaModel {
+    /// The variant index of every move `dir` after every previous move: row 0 for the first
+    /// move, row `p + 1` after a move in `p`.
+    fn variant_table(&self) -> [[u8; 8]; 9] {
+        let mut t = [[0u8; 8]; 9];
+        for (row, r) in t.iter_mut().enumerate() {
+            let previous = row.checked_sub(1);
+            for (dir, v) in r.iter_mut().enumerate() {
+                *v = self.variant(dir, previous) as u8;
+            }
+        }
+        t
+    }
+
     /// The model for a base heuristic.
     pub fn base(h: BaseHeuristic) -> Self {
         match h {
@@ -94,6 +107,8 @@ pub(crate) struct Transition<'a> {
     delta2_factor: f64,
     /// `ln η` per (cell, variant), filled lazily (`table` mode).
     ln_eta_memo: Option<&'a EtaMemo>,
+    /// [`EtaModel::variant`] for every (previous move + 1, move).
+    variants: [[u8; 8]; 9],
     /// Step cap of one ant.
     pub max_steps: u64,
 }
@@ -165,6 +180,9 @@ impl AntScratch {
 #[derive(Debug)]
 pub(crate) struct EtaMemo {
     bits: Vec<AtomicU64>,
+    /// δ2 of Eq. 13 per cell (it does not depend on the move; δ1 = 1 − δ2), same convention.
+    /// One word per cell, so a reader never sees half an entry.
+    delta2: Vec<AtomicU64>,
 }
 
 impl EtaMemo {
@@ -174,6 +192,9 @@ impl EtaMemo {
             bits: (0..cells * MAX_VARIANTS)
                 .map(|_| AtomicU64::new(f64::NAN.to_bits()))
                 .collect(),
+            delta2: (0..cells)
+                .map(|_| AtomicU64::new(f64::NAN.to_bits()))
+                .collect(),
         }
     }
 
@@ -181,6 +202,9 @@ impl EtaMemo {
     pub fn clear(&mut self) {
         for b in &mut self.bits {
             *b.get_mut() = f64::NAN.to_bits();
+        }
+        for d in &mut self.delta2 {
+            *d.get_mut() = f64::NAN.to_bits();
         }
     }
 }
@@ -212,6 +236,7 @@ impl<'a> Transition<'a> {
             epsilon0_u32: epsilon0.map(|e| (e * 4_294_967_296.0) as u64),
             delta2_factor: super::schedule::delta2_factor(k, big_k),
             ln_eta_memo: memo,
+            variants: eta.variant_table(),
             max_steps,
         }
     }
@@ -237,20 +262,24 @@ impl<'a> Transition<'a> {
                 angle_weight,
             } => {
                 let (d1, d2) = match delta {
-                    DeltaRule::Adaptive => {
-                        let d2 = delta2_from_factor(self.delta2_factor, self.topo.d_st, d_jt);
-                        (1.0 - d2, d2)
-                    }
-                    DeltaRule::AdaptiveExponent => {
-                        let d2 = super::schedule::delta2_exponent_from_factor(
-                            self.delta2_factor,
-                            self.topo.d_st,
-                            d_jt,
-                        );
-                        (1.0 - d2, d2)
-                    }
-                    DeltaRule::AdaptiveIteration => (1.0 - self.delta2_factor, self.delta2_factor),
                     DeltaRule::Fixed => (delta1, delta2),
+                    _ => {
+                        let d2 = match self.ln_eta_memo {
+                            Some(memo) => {
+                                let slot = &memo.delta2[j];
+                                let cached = f64::from_bits(slot.load(Ordering::Relaxed));
+                                if cached.is_nan() {
+                                    let d2 = self.delta2(delta, d_jt);
+                                    slot.store(d2.to_bits(), Ordering::Relaxed);
+                                    d2
+                                } else {
+                                    cached
+                                }
+                            }
+                            None => self.delta2(delta, d_jt),
+                        };
+                        (1.0 - d2, d2)
+                    }
                 };
                 let theta = match turn {
                     TurnAngle::StartTarget => self.topo.theta_sjt[j],
@@ -261,10 +290,23 @@ impl<'a> Transition<'a> {
         }
     }
 
-    /// The score `α ln τ + β ln η` of the move `cell → j` in `dir` after a move in `previous`.
+    /// δ2 of Eq. 13 at a cell `d_jt` from T (for the adaptive δ rules; δ1 = 1 − δ2).
     #[inline]
-    fn score(&self, cell: usize, dir: usize, j: usize, previous: Option<usize>) -> f64 {
-        let v = self.eta.variant(dir, previous);
+    fn delta2(&self, delta: DeltaRule, d_jt: f64) -> f64 {
+        match delta {
+            DeltaRule::Adaptive => delta2_from_factor(self.delta2_factor, self.topo.d_st, d_jt),
+            DeltaRule::AdaptiveExponent => super::schedule::delta2_exponent_from_factor(
+                self.delta2_factor,
+                self.topo.d_st,
+                d_jt,
+            ),
+            DeltaRule::AdaptiveIteration | DeltaRule::Fixed => self.delta2_factor,
+        }
+    }
+
+    /// The score `α ln τ + β ln η` of the move `cell → j` in `dir`, heuristic variant `v`.
+    #[inline]
+    fn score(&self, cell: usize, dir: usize, j: usize, v: usize) -> f64 {
         let ln_eta = match self.ln_eta_memo {
             Some(memo) => {
                 let slot = &memo.bits[j * MAX_VARIANTS + v];
@@ -303,37 +345,35 @@ impl<'a> Transition<'a> {
                 return failed(steps);
             }
             let ci = cur as usize;
-            let mask = topo.allowed[ci];
-            let previous = s.dirs.last().map(|&d| d as usize);
+            let to_goal = topo.goal_dir[ci];
             let mut cand_dir = [0u8; 8];
             let mut cand_s = [0.0f64; 8];
             let mut n = 0usize;
             let mut best = 0usize;
-            let mut to_goal = None;
-            for d in 0..8 {
-                if mask & (1 << d) == 0 {
-                    continue;
+            if to_goal >= 8 {
+                let row = &self.variants[s.dirs.last().map_or(0, |&d| d as usize + 1)];
+                // The allowed moves in the order of `MOVES`.
+                let mut bits = topo.allowed[ci];
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let j = topo.step(cur, d) as usize;
+                    if s.mark[j] == token {
+                        continue;
+                    }
+                    let score = self.score(ci, d, j, row[d] as usize);
+                    cand_dir[n] = d as u8;
+                    cand_s[n] = score;
+                    // Ties go to the first candidate (the order of `MOVES`).
+                    if score > cand_s[best] {
+                        best = n;
+                    }
+                    n += 1;
                 }
-                let j = topo.step(cur, d);
-                if j == goal {
-                    to_goal = Some(d);
-                    break;
-                }
-                if s.mark[j as usize] == token {
-                    continue;
-                }
-                let score = self.score(ci, d, j as usize, previous);
-                cand_dir[n] = d as u8;
-                cand_s[n] = score;
-                // Ties go to the first candidate (the order of `MOVES`).
-                if score > cand_s[best] {
-                    best = n;
-                }
-                n += 1;
             }
             steps += 1;
-            let dir = if let Some(d) = to_goal {
-                d
+            let dir = if to_goal < 8 {
+                to_goal as usize
             } else if n == 0 {
                 // Dead end: step back; the dead cell stays on the tabu list.
                 s.path.pop();

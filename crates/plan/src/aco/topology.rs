@@ -31,6 +31,8 @@ pub(crate) struct Topology {
     pub offsets: [isize; 8],
     /// Allowed directions out of each cell (bit `dir`), under the diagonal rule.
     pub allowed: Vec<u8>,
+    /// The allowed direction from each cell onto the goal, 8 where there is none.
+    pub goal_dir: Vec<u8>,
     /// Start cell.
     pub start: u32,
     /// Goal cell.
@@ -83,6 +85,15 @@ impl Topology {
                 free_neighbours[i] = grid.free_neighbour_count(c) as u8;
             }
         }
+        let goal_cell = goal.y * w + goal.x;
+        let mut goal_dir = vec![8u8; cells];
+        for (i, gd) in goal_dir.iter_mut().enumerate() {
+            if let Some(d) = (0..8).find(|&d| {
+                allowed[i] & (1 << d) != 0 && i as isize + offsets[d] == goal_cell as isize
+            }) {
+                *gd = d as u8;
+            }
+        }
         let centre = |c: GridCoord| [c.x as f64 + 0.5, c.y as f64 + 0.5];
         let (s, t) = (centre(start), centre(goal));
         let mut d_goal = vec![0.0; cells];
@@ -97,6 +108,7 @@ impl Topology {
             cells,
             offsets,
             allowed,
+            goal_dir,
             start: (start.y * w + start.x) as u32,
             goal: (goal.y * w + goal.x) as u32,
             d_goal,
