@@ -11,7 +11,10 @@
 //! distance `max(dx, dy) + (√2 − 1)·min(dx, dy)` is the exact length of an obstacle-free
 //! 8-connected path, so it never overestimates (admissible) and changes by at most one step's
 //! cost along a step (consistent) under both diagonal rules. Each cell is therefore expanded at
-//! most once and the first time the goal is taken from the heap its cost is optimal.
+//! most once and the first time the goal is taken from the heap its cost is optimal. A diagonal
+//! step is not recorded when an open straight neighbour beside it already offers the target a
+//! cheaper route (the entry could only ever be stale); this leaves the expansion order, costs
+//! and parents unchanged and only keeps the heap small.
 //!
 //! **Tie-breaking (deterministic).** The open list yields the entry with the lowest
 //! `f = g + h`; among equal `f`, the one with the highest `g` (deepest, which makes A* run
@@ -108,6 +111,26 @@ const fn allowed_moves(corner_cutting: bool) -> [u8; 256] {
     }
     table
 }
+
+// The order of `MOVES` that the interior neighbour test of `GridSearch::search` relies on:
+// counter-clockwise from east (a compile-time check).
+const _: () = {
+    let expected: [(i64, i64); 8] = [
+        (1, 0),
+        (1, 1),
+        (0, 1),
+        (-1, 1),
+        (-1, 0),
+        (-1, -1),
+        (0, -1),
+        (1, -1),
+    ];
+    let mut k = 0;
+    while k < 8 {
+        assert!(MOVES[k].dx == expected[k].0 && MOVES[k].dy == expected[k].1);
+        k += 1;
+    }
+};
 
 /// [`allowed_moves`] without corner cutting.
 const ALLOWED_NO_CORNER_CUTTING: [u8; 256] = allowed_moves(false);
@@ -381,11 +404,21 @@ impl GridSearch {
             let mut free = 0u8;
             let mut best_child: Option<u128> = None;
             if east && west && north && south {
-                // Interior cell: every neighbour is in the grid.
-                for (k, &offset) in offsets.iter().enumerate() {
-                    let n = (current as isize + offset) as usize;
-                    free |= u8::from(cells[n] == CellState::Free) << k;
-                }
+                // Interior cell: every neighbour is in the grid; the three rows are read as
+                // slices (one bounds check each), bits in the order of MOVES (E, NE, N, NW, W,
+                // SW, S, SE; checked at compile time next to the allowed-move tables).
+                let below = &cells[current - width - 1..current - width + 2];
+                let row = &cells[current - 1..current + 2];
+                let above = &cells[current + width - 1..current + width + 2];
+                let bit = |c: CellState, k: u8| u8::from(c == CellState::Free) << k;
+                free = bit(row[2], 0)
+                    | bit(above[2], 1)
+                    | bit(above[1], 2)
+                    | bit(above[0], 3)
+                    | bit(row[0], 4)
+                    | bit(below[0], 5)
+                    | bit(below[1], 6)
+                    | bit(below[2], 7);
             } else {
                 for (k, m) in MOVES.iter().enumerate() {
                     let inside = (m.dx <= 0 || east)
@@ -407,6 +440,23 @@ impl GridSearch {
                 let g_new = g + costs[k];
                 if next_mark >> 4 == generation && (next_mark & CLOSED != 0 || self.g[n] <= g_new) {
                     continue; // closed, or already open at no higher cost
+                }
+                if k & 1 == 1 {
+                    // A diagonal step whose cell is reached more cheaply through an open
+                    // straight neighbour `s` beside it (`g(s) + 1 < g_new`) is not recorded:
+                    // `s` sorts before this entry (lower f), and its expansion offers the cell a
+                    // lower cost, so the entry would only ever be stale. The expansion order,
+                    // costs and parents are those of the search without this test. The margin
+                    // keeps the f order strict despite rounding.
+                    let dominated = |s: usize| {
+                        let m = self.marks[s];
+                        m >> 4 == generation && m & CLOSED == 0 && self.g[s] + (1.0 + 1e-6) < g_new
+                    };
+                    let s1 = (current as isize + offsets[k - 1]) as usize;
+                    let s2 = (current as isize + offsets[(k + 1) & 7]) as usize;
+                    if dominated(s1) || dominated(s2) {
+                        continue;
+                    }
                 }
                 self.marks[n] = seen | k as u32;
                 self.g[n] = g_new;
