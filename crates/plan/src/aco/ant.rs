@@ -153,7 +153,8 @@ impl AntScratch {
     /// Buffers for a map of `cells` cells.
     pub fn new(cells: usize) -> Self {
         Self {
-            mark: vec![0; cells],
+            // One more: the sentinel cell of `Topology::neighbours`.
+            mark: vec![0; cells + 1],
             token: 0,
             path: Vec::new(),
             dirs: Vec::new(),
@@ -166,6 +167,9 @@ impl AntScratch {
             self.token = 0;
         }
         self.token += 1;
+        if let Some(sentinel) = self.mark.last_mut() {
+            *sentinel = self.token;
+        }
         self.path.clear();
         self.dirs.clear();
         self.token
@@ -352,22 +356,23 @@ impl<'a> Transition<'a> {
             let mut best = 0usize;
             if to_goal >= 8 {
                 let row = &self.variants[s.dirs.last().map_or(0, |&d| d as usize + 1)];
-                // The allowed moves in the order of `MOVES`.
-                let mut bits = topo.allowed[ci];
+                // The allowed moves onto cells off the tabu list, without branches: a move
+                // that is not allowed leads to the sentinel cell, always on the list.
+                let nbr = &topo.neighbours[ci * 8..ci * 8 + 8];
+                let mut bits = 0u8;
+                for (d, &j) in nbr.iter().enumerate() {
+                    bits |= u8::from(s.mark[j as usize] != token) << d;
+                }
+                // In the order of `MOVES`.
                 while bits != 0 {
                     let d = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    let j = topo.step(cur, d) as usize;
-                    if s.mark[j] == token {
-                        continue;
-                    }
+                    let j = nbr[d] as usize;
                     let score = self.score(ci, d, j, row[d] as usize);
                     cand_dir[n] = d as u8;
                     cand_s[n] = score;
                     // Ties go to the first candidate (the order of `MOVES`).
-                    if score > cand_s[best] {
-                        best = n;
-                    }
+                    best = if score > cand_s[best] { n } else { best };
                     n += 1;
                 }
             }

@@ -33,6 +33,9 @@ pub(crate) struct Topology {
     pub allowed: Vec<u8>,
     /// The allowed direction from each cell onto the goal, 8 where there is none.
     pub goal_dir: Vec<u8>,
+    /// The neighbour of each cell in each direction (`cell * 8 + dir`), `cells` (a sentinel
+    /// index one past the last cell) where the move is not allowed.
+    pub neighbours: Vec<u32>,
     /// Start cell.
     pub start: u32,
     /// Goal cell.
@@ -94,6 +97,14 @@ impl Topology {
                 *gd = d as u8;
             }
         }
+        let mut neighbours = vec![cells as u32; cells * 8];
+        for (i, nb) in neighbours.chunks_exact_mut(8).enumerate() {
+            for (d, n) in nb.iter_mut().enumerate() {
+                if allowed[i] & (1 << d) != 0 {
+                    *n = (i as isize + offsets[d]) as u32;
+                }
+            }
+        }
         let centre = |c: GridCoord| [c.x as f64 + 0.5, c.y as f64 + 0.5];
         let (s, t) = (centre(start), centre(goal));
         let mut d_goal = vec![0.0; cells];
@@ -109,6 +120,7 @@ impl Topology {
             offsets,
             allowed,
             goal_dir,
+            neighbours,
             start: (start.y * w + start.x) as u32,
             goal: (goal.y * w + goal.x) as u32,
             d_goal,
