@@ -7,7 +7,7 @@
 //! writes as a large constant. Otherwise it picks a move by Eq. 8 (argmax with probability
 //! `1 − ε0`, else the roulette of Eq. 2), or by the roulette alone. With no move left the cell
 //! is a dead end: the ant steps back to the previous cell of its path and the dead cell stays on
-//! its tabu list, so it is never entered again by this ant. Every move and every step back
+//! its tabu list, so it is never entered again by this ant (with `dead-end = die` the ant fails there instead). Every move and every step back
 //! counts towards the step cap; an ant that reaches the cap, or backs out of S, fails. A path
 //! built this way never repeats a cell.
 //!
@@ -24,7 +24,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rand::Rng;
 use rand::rngs::ChaCha8Rng;
 
-use super::config::{BaseHeuristic, DeltaRule, TurnAngle};
+use super::config::{BaseHeuristic, DeadEnd, DeltaRule, TurnAngle};
 use super::pheromone::PheromoneField;
 use super::schedule::delta2_from_factor;
 use super::topology::{Topology, is_diagonal, turn_class};
@@ -111,6 +111,8 @@ pub(crate) struct Transition<'a> {
     variants: [[u8; 8]; 9],
     /// Step cap of one ant.
     pub max_steps: u64,
+    /// What the ant does at a dead end.
+    pub dead_end: DeadEnd,
 }
 
 /// The result of one walk.
@@ -242,6 +244,7 @@ impl<'a> Transition<'a> {
             ln_eta_memo: memo,
             variants: eta.variant_table(),
             max_steps,
+            dead_end: DeadEnd::Backtrack,
         }
     }
 
@@ -380,6 +383,9 @@ impl<'a> Transition<'a> {
             let dir = if to_goal < 8 {
                 to_goal as usize
             } else if n == 0 {
+                if self.dead_end == DeadEnd::Die {
+                    return failed(steps);
+                }
                 // Dead end: step back; the dead cell stays on the tabu list.
                 s.path.pop();
                 s.dirs.pop();
@@ -530,5 +536,51 @@ mod tests {
         let walk = capped.walk(&mut ChaCha8Rng::seed_from_u64(1), &mut scratch);
         assert!(!walk.succeeded());
         assert_eq!(walk.steps, 3);
+    }
+
+    /// The pocket map of the test above with `dead-end = die`: ants that enter the pocket fail
+    /// at its bottom instead of backing out; the others never step back.
+    #[test]
+    fn with_die_ants_fail_in_dead_ends() {
+        #[rustfmt::skip]
+        let rows = vec![
+            F, F, F, O,
+            F, O, F, O,
+            F, O, F, F,
+            F, O, O, F,
+        ];
+        let g = OccupancyGrid::from_rows_top_first(4, 4, 1.0, rows).unwrap();
+        let (s, t) = (GridCoord::new(0, 3), GridCoord::new(3, 0));
+        let topo = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let mut tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            0.0,
+            EtaModel::InverseGoal,
+            None,
+            1.0,
+            10.0,
+            1000,
+            None,
+        );
+        tr.dead_end = DeadEnd::Die;
+        let mut scratch = AntScratch::new(topo.cells);
+        let (mut died, mut arrived) = (0, 0);
+        for seed in 0..50 {
+            let walk = tr.walk(&mut ChaCha8Rng::seed_from_u64(seed), &mut scratch);
+            if walk.succeeded() {
+                arrived += 1;
+                assert_eq!(walk.steps as usize, walk.cells.len() - 1, "seed {seed}");
+                assert_eq!(walk.straight, 6, "seed {seed}");
+            } else {
+                died += 1;
+                // Down the pocket: (0,3) → (0,0) is 3 moves, the 4th step finds the dead end.
+                assert_eq!(walk.steps, 4, "seed {seed}");
+            }
+        }
+        // β = 0: the first move is a fair coin between right and down.
+        assert!(died > 10 && arrived > 10, "{died} died, {arrived} arrived");
     }
 }

@@ -78,6 +78,20 @@ pub enum DepositRule {
     BestSoFar,
 }
 
+/// What an ant does at a dead end (a cell whose allowed moves all lead onto its tabu list).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DeadEnd {
+    /// `backtrack`: step back to the previous cell of the path; the dead cell stays on the
+    /// ant's tabu list (issue: "dead ends handled by backtracking"). The step counts towards the
+    /// step cap; an ant that backs out of S fails. The default.
+    #[default]
+    Backtrack,
+    /// `die`: the ant fails at once (counted in the statistics, no deposit). This is what the
+    /// classic grid-ACO MATLAB code the field uses does: an ant with no allowed neighbour left
+    /// is abandoned.
+    Die,
+}
+
 /// How `ln η` of the transition weights `τ^α η^β` is evaluated. A performance choice only:
 /// both modes compute the same expression and give bit-identical results.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -177,6 +191,8 @@ pub struct AcoConfig {
     pub max_steps: Option<usize>,
     /// `weight-cache`: how transition weights are evaluated (performance only).
     pub weight_cache: WeightCache,
+    /// `dead-end`: what an ant does at a dead end (`backtrack`, the default, or `die`).
+    pub dead_end: DeadEnd,
 }
 
 impl Default for AcoConfig {
@@ -224,6 +240,7 @@ impl AcoConfig {
         "safety-radius",
         "max-steps",
         "weight-cache",
+        "dead-end",
     ];
 
     /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
@@ -258,6 +275,7 @@ impl AcoConfig {
             objective: MetricsConfig::default(),
             max_steps: None,
             weight_cache: WeightCache::Auto,
+            dead_end: DeadEnd::Backtrack,
         }
     }
 
@@ -373,6 +391,13 @@ impl AcoConfig {
                     "table" => WeightCache::Table,
                     "on-demand" => WeightCache::OnDemand,
                     _ => return Err(bad_choice("weight-cache", v, "auto, table, on-demand")),
+                }
+            }
+            "dead-end" => {
+                self.dead_end = match v {
+                    "backtrack" => DeadEnd::Backtrack,
+                    "die" => DeadEnd::Die,
+                    _ => return Err(bad_choice("dead-end", v, "backtrack, die")),
                 }
             }
             other => {
@@ -608,6 +633,7 @@ mod tests {
         assert_eq!(rejected(&[("ants", "-3")]), "ants");
         assert_eq!(rejected(&[("mmas", "maybe")]), "mmas");
         assert_eq!(rejected(&[("turn-angle", "sit")]), "turn-angle");
+        assert_eq!(rejected(&[("dead-end", "retry")]), "dead-end");
         assert_eq!(rejected(&[("gamma", "1")]), "parameter");
         // Without dynamic-update, ρ = 0.6 is fine.
         let o = [("rho", "0.6"), ("dynamic-update", "false")];
@@ -625,6 +651,7 @@ mod tests {
             "turn-angle" => "s-j-t",
             "delta-rule" => "fixed",
             "weight-cache" => "on-demand",
+            "dead-end" => "die",
             "deposit" => "iteration-best",
             "nonuniform-pheromone"
             | "epsilon-greedy"

@@ -133,7 +133,7 @@ pub(crate) fn run(
             m.clear();
         }
         let walks: Vec<AntWalk> = {
-            let transition = Transition::new(
+            let mut transition = Transition::new(
                 &topo,
                 &field,
                 alpha,
@@ -145,6 +145,7 @@ pub(crate) fn run(
                 max_steps,
                 memo.as_ref(),
             );
+            transition.dead_end = config.dead_end;
             (0..m)
                 .into_par_iter()
                 .map(|ant| {

@@ -24,7 +24,7 @@ mod stats;
 mod topology;
 
 pub use config::{
-    AcoConfig, BaseHeuristic, DeltaRule, DepositRule, PRESET_NAMES, TurnAngle, WeightCache,
+    AcoConfig, BaseHeuristic, DeadEnd, DeltaRule, DepositRule, PRESET_NAMES, TurnAngle, WeightCache,
 };
 
 use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};
