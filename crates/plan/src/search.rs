@@ -304,7 +304,11 @@ impl GridSearch {
                 ),
             });
         }
-        match self.search(request, heuristic) {
+        let result = match heuristic {
+            Heuristic::Octile => self.search::<true>(request),
+            Heuristic::Zero => self.search::<false>(request),
+        };
+        match result {
             Ok(outcome) => Ok(outcome),
             Err(e @ (PlanError::BudgetExhausted { .. } | PlanError::Cancelled)) => {
                 if reach::is_reachable(grid, request.start, request.goal, request.diagonal) {
@@ -322,10 +326,10 @@ impl GridSearch {
     /// A cell is closed when it is first taken from the heap; later (stale) entries of it are
     /// skipped. With a consistent heuristic its cost is final by then. The expansion reads the
     /// cell's cost from `g`, not from the entry.
-    fn search(
+    /// `OCTILE` selects the heuristic at compile time (octile distance, or zero for Dijkstra).
+    fn search<const OCTILE: bool>(
         &mut self,
         request: &PlanRequest<'_>,
-        heuristic: Heuristic,
     ) -> Result<PlanOutcome, PlanError> {
         let grid = request.grid;
         let width = grid.width();
@@ -337,15 +341,15 @@ impl GridSearch {
         let (goal_x, goal_y) = (request.goal.x, request.goal.y);
         let goal_index = goal_y * width + goal_x;
         let h = |x: usize, y: usize| -> f64 {
-            match heuristic {
-                Heuristic::Zero => 0.0,
-                Heuristic::Octile => {
-                    let dx = x.abs_diff(goal_x) as f64;
-                    let dy = y.abs_diff(goal_y) as f64;
-                    let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-                    hi + (SQRT_2 - 1.0) * lo
-                }
+            if !OCTILE {
+                return 0.0;
             }
+            // Through u32 (the grid has at most u32::MAX cells, so a side fits): one
+            // conversion instruction instead of the unsigned 64-bit sequence.
+            let dx = f64::from(x.abs_diff(goal_x) as u32);
+            let dy = f64::from(y.abs_diff(goal_y) as u32);
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            hi + (SQRT_2 - 1.0) * lo
         };
         // Index offsets and step costs in the order of MOVES.
         let w = width as isize;
