@@ -165,17 +165,7 @@ mod tests {
     /// squared and rounded, top row first, compared with `expected`.
     fn check(rows: &[&str], expected: &[&[f64]]) {
         let height = rows.len();
-        let width = rows[0].len();
-        let cells = rows
-            .iter()
-            .flat_map(|r| r.chars())
-            .map(|c| match c {
-                '#' => CellState::Occupied,
-                '?' => CellState::Unknown,
-                _ => CellState::Free,
-            })
-            .collect();
-        let g = OccupancyGrid::from_rows_top_first(width, height, 1.0, cells).unwrap();
+        let g = crate::grid::grid_from_ascii(rows, 1.0);
         let field = distance_transform(&g);
         for (row, want) in expected.iter().enumerate() {
             for (x, &w) in want.iter().enumerate() {

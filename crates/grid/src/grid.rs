@@ -243,6 +243,23 @@ impl OccupancyGrid {
     }
 }
 
+/// A grid from ASCII rows, top row first (`#` occupied, `?` unknown, anything else free), for
+/// the crate's unit tests.
+#[cfg(test)]
+pub(crate) fn grid_from_ascii(rows: &[&str], resolution_m: f64) -> OccupancyGrid {
+    let cells = rows
+        .iter()
+        .flat_map(|r| r.chars())
+        .map(|c| match c {
+            '#' => CellState::Occupied,
+            '?' => CellState::Unknown,
+            _ => CellState::Free,
+        })
+        .collect();
+    OccupancyGrid::from_rows_top_first(rows[0].len(), rows.len(), resolution_m, cells)
+        .expect("well-formed test rows")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

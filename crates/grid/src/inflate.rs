@@ -41,19 +41,7 @@ mod tests {
     /// Inflates `rows` (top first; `#` occupied, `?` unknown, `.` free) at `resolution_m` by
     /// `radius_m` and compares with `expected` (same alphabet).
     fn check(rows: &[&str], resolution_m: f64, radius_m: f64, expected: &[&str]) {
-        let parse = |rows: &[&str]| {
-            let cells = rows
-                .iter()
-                .flat_map(|r| r.chars())
-                .map(|c| match c {
-                    '#' => CellState::Occupied,
-                    '?' => CellState::Unknown,
-                    _ => CellState::Free,
-                })
-                .collect();
-            OccupancyGrid::from_rows_top_first(rows[0].len(), rows.len(), resolution_m, cells)
-                .unwrap()
-        };
+        let parse = |rows: &[&str]| crate::grid::grid_from_ascii(rows, resolution_m);
         let got = inflate(&parse(rows), radius_m).unwrap();
         assert_eq!(got, parse(expected), "radius {radius_m} m");
     }
