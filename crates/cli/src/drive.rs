@@ -14,6 +14,8 @@ use anyhow::{Context, Result, bail};
 use nalgebra::{Isometry2, Vector2};
 use serde_json::json;
 
+use crate::args::parse_numbers;
+
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
@@ -55,25 +57,6 @@ pub struct DriveArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
-}
-
-/// Parses `A,B,...` into exactly `N` finite numbers.
-fn parse_numbers<const N: usize>(flag: &str, text: &str, shape: &str) -> Result<[f64; N]> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != N {
-        bail!("--{flag} `{text}`: expected {shape}");
-    }
-    let mut values = [0.0; N];
-    for (value, part) in values.iter_mut().zip(&parts) {
-        *value = part
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .with_context(|| {
-                format!("--{flag} `{text}`: `{part}` is not a finite number (expected {shape})")
-            })?;
-    }
-    Ok(values)
 }
 
 /// Parses `--for`: a positive, finite number of seconds.

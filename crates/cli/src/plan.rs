@@ -19,6 +19,7 @@ use antnav_plan::{NoopObserver, PlanError, PlanOutcome, PlanRequest, registry, v
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 
+use crate::args::parse_numbers;
 use crate::maps::load_grid;
 
 /// Output format.
@@ -87,24 +88,6 @@ pub struct PlanArgs {
     format: Format,
 }
 
-/// Parses `X,Y` into a point.
-fn parse_point(flag: &str, text: &str) -> Result<[f64; 2]> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let [x, y] = parts[..] else {
-        bail!("--{flag} `{text}`: expected X,Y");
-    };
-    let parse = |s: &str| -> Result<f64> {
-        let v: f64 = s
-            .parse()
-            .with_context(|| format!("--{flag} `{text}`: `{s}` is not a number"))?;
-        if !v.is_finite() {
-            bail!("--{flag} `{text}`: `{s}` is not finite");
-        }
-        Ok(v)
-    };
-    Ok([parse(x)?, parse(y)?])
-}
-
 /// Resolves `--start`/`--start-cell` (or the goal pair) into a cell.
 fn resolve_cell(
     grid: &OccupancyGrid,
@@ -116,7 +99,7 @@ fn resolve_cell(
         (_, Some(n)) => coord_from_paper_number(grid.width(), grid.height(), n)
             .with_context(|| format!("--{flag}-cell {n}")),
         (Some(p), None) => {
-            let [x, y] = parse_point(flag, p)?;
+            let [x, y] = parse_numbers::<2>(flag, p, "X,Y in m")?;
             grid.cell_from_world(x, y).with_context(|| {
                 format!(
                     "--{flag} {x},{y} is outside the map ({}x{} cells of {} m)",
@@ -473,9 +456,10 @@ mod tests {
 
     #[test]
     fn points_parse_and_reject_garbage() {
-        assert_eq!(parse_point("start", "0.5, 19.5").unwrap(), [0.5, 19.5]);
-        assert!(parse_point("start", "1").is_err());
-        assert!(parse_point("start", "a,b").is_err());
-        assert!(parse_point("start", "nan,1").is_err());
+        let point = |t| parse_numbers::<2>("start", t, "X,Y in m");
+        assert_eq!(point("0.5, 19.5").unwrap(), [0.5, 19.5]);
+        assert!(point("1").is_err());
+        assert!(point("a,b").is_err());
+        assert!(point("nan,1").is_err());
     }
 }
