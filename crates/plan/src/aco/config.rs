@@ -24,10 +24,11 @@ pub enum BaseHeuristic {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 ///
 /// The default is `heading-change`, chosen by the ablation `paper-notes.md` asks for: Table 4
-/// has turns fall from ACO-3 to ACO-4 (6 → 3). With `heading-change` they fall on every map of
-/// the `aco_table` bench; with `s-j-t` they rise several-fold, because `δ1 d_ij` (which prefers
-/// straight steps) against an angle that pulls towards the start–target line makes ants
-/// staircase along the line.
+/// has turns fall from ACO-3 to ACO-4 (6 → 3). With `heading-change` (and the default Eq. 13
+/// reading) they fall in 9 of the 16 map × rule cases of the `aco_table` bench, stay in 4 and
+/// rise in 3; with `s-j-t` they rose several-fold (16–26 turns, measured under the product reading
+/// of Eq. 13), because `δ1 d_ij` (which prefers straight steps) against an angle that pulls
+/// towards the start–target line makes ants staircase along the line.
 pub enum TurnAngle {
     /// `s-j-t`: the turning angle of the broken line S → j → T at the candidate j,
     /// `π − ∠SjT` (0 on the straight start–target segment): the paper's `angle_SiT` evaluated
