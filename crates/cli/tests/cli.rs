@@ -26,25 +26,32 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `antnav plan --map MAP` followed by `rest`.
+fn plan(map: &str, rest: &[&str]) -> Output {
+    let mut args = vec!["plan", "--map", map];
+    args.extend_from_slice(rest);
+    antnav(&args)
+}
+
 /// A 5x5 map with a wall that leaves a gap at the top; cell 21 is the bottom-left corner.
 const WALLED: &str = "0 0 0 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n";
 
 #[test]
 fn plan_json_has_the_stable_fields_and_exit_0() {
     let map = fixture("json", "walled.txt", WALLED);
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         map.to_str().unwrap(),
-        "--start-cell",
-        "21",
-        "--goal-cell",
-        "25",
-        "--planner",
-        "astar",
-        "--format",
-        "json",
-    ]);
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--planner",
+            "astar",
+            "--format",
+            "json",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in [
@@ -73,15 +80,10 @@ fn plan_json_has_the_stable_fields_and_exit_0() {
 #[test]
 fn no_path_exits_1() {
     let map = fixture("nopath", "split.txt", "0 1 0\n0 1 0\n0 1 0\n");
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         map.to_str().unwrap(),
-        "--start-cell",
-        "7",
-        "--goal-cell",
-        "9",
-    ]);
+        &["--start-cell", "7", "--goal-cell", "9"],
+    );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("no path"), "{}", stderr(&o));
 }
@@ -90,52 +92,23 @@ fn no_path_exits_1() {
 fn start_on_an_obstacle_or_outside_the_map_exits_2() {
     let map = fixture("bad-start", "walled.txt", WALLED);
     let m = map.to_str().unwrap();
-    let o = antnav(&[
-        "plan",
-        "--map",
-        m,
-        "--start-cell",
-        "23",
-        "--goal-cell",
-        "25",
-    ]);
+    let o = plan(m, &["--start-cell", "23", "--goal-cell", "25"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("start"), "{}", stderr(&o));
-    let o = antnav(&[
-        "plan",
-        "--map",
-        m,
-        "--start",
-        "7.5,0.5",
-        "--goal-cell",
-        "25",
-    ]);
+    let o = plan(m, &["--start", "7.5,0.5", "--goal-cell", "25"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("outside the map"), "{}", stderr(&o));
-    let o = antnav(&[
-        "plan",
-        "--map",
-        m,
-        "--start-cell",
-        "26",
-        "--goal-cell",
-        "25",
-    ]);
+    let o = plan(m, &["--start-cell", "26", "--goal-cell", "25"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
 
 #[test]
 fn malformed_maps_exit_2_naming_file_and_line() {
     let map = fixture("ragged", "ragged.txt", "0 0 0\n0 0\n0 0 0\n");
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         map.to_str().unwrap(),
-        "--start-cell",
-        "1",
-        "--goal-cell",
-        "9",
-    ]);
+        &["--start-cell", "1", "--goal-cell", "9"],
+    );
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(err.contains("ragged.txt") && err.contains(":2"), "{err}");
@@ -145,15 +118,10 @@ fn malformed_maps_exit_2_naming_file_and_line() {
         "bad.map",
         "type octile\nheight x\nwidth 2\nmap\n..\n",
     );
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         map.to_str().unwrap(),
-        "--start-cell",
-        "1",
-        "--goal-cell",
-        "2",
-    ]);
+        &["--start-cell", "1", "--goal-cell", "2"],
+    );
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(
@@ -166,51 +134,51 @@ fn malformed_maps_exit_2_naming_file_and_line() {
 fn unknown_planner_and_flags_exit_2() {
     let map = fixture("flags", "walled.txt", WALLED);
     let m = map.to_str().unwrap();
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         m,
-        "--start-cell",
-        "21",
-        "--goal-cell",
-        "25",
-        "--planner",
-        "bogus",
-    ]);
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--planner",
+            "bogus",
+        ],
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("bogus"), "{}", stderr(&o));
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         m,
-        "--start-cell",
-        "21",
-        "--goal-cell",
-        "25",
-        "--diagonal",
-        "sideways",
-    ]);
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--diagonal",
+            "sideways",
+        ],
+    );
     assert_eq!(o.status.code(), Some(2));
-    let o = antnav(&["plan", "--map", m, "--goal-cell", "25"]);
+    let o = plan(m, &["--goal-cell", "25"]);
     assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]
 fn several_planners_print_one_table_with_the_optimum() {
     let map = fixture("table", "walled.txt", WALLED);
-    let o = antnav(&[
-        "plan",
-        "--map",
+    let o = plan(
         map.to_str().unwrap(),
-        "--start-cell",
-        "21",
-        "--goal-cell",
-        "25",
-        "--planner",
-        "astar,dijkstra",
-        "--runs",
-        "3",
-    ]);
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--planner",
+            "astar,dijkstra",
+            "--runs",
+            "3",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("Dijkstra optimum"), "{out}");
