@@ -4,7 +4,9 @@
 //! of `worlds/` (start and goal from the header) and each 20×20 map of
 //! `../shared/bench-data/aco-maps` (cell 1 → 400), the Dijkstra optimum under both diagonal rules
 //! and one [`RunSummary`] row per preset. FILTER words keep only maps or presets whose name
-//! contains one of them. `ACO_TABLE_SEEDS` sets the number of seeds (default 10, seeds 0..n).
+//! contains one of them. `ACO_TABLE_SEEDS` sets the number of seeds (default 10) and `ACO_TABLE_SEED0` the first
+//! (default 0): seeds `seed0..seed0 + n`. `ACO_TABLE_SET="key=value,..."` overrides
+//! parameters of every preset.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -98,6 +100,10 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(10);
+    let seed0: u64 = std::env::var("ACO_TABLE_SEED0")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
     let presets: Vec<&str> = PRESET_NAMES.iter().copied().filter(|p| keep(p)).collect();
     let presets = if presets.is_empty() {
         PRESET_NAMES.to_vec()
@@ -140,7 +146,7 @@ fn main() {
                         continue;
                     }
                 };
-                let results: Vec<_> = (0..seeds)
+                let results: Vec<_> = (seed0..seed0 + seeds)
                     .map(|seed| {
                         let t = Instant::now();
                         let r = planner.plan(&request, seed, &mut NoopObserver);
@@ -155,7 +161,7 @@ fn main() {
                     && let Some((Ok(o), _)) = results.first()
                 {
                     println!(
-                        "  seed 0: {:.3}, {} turns, {:.1} steps per ant",
+                        "  seed {seed0}: {:.3}, {} turns, {:.1} steps per ant",
                         o.length_m,
                         o.turns,
                         o.stats.nodes_expanded as f64 / o.stats.ants_total.max(1) as f64

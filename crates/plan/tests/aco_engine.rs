@@ -13,7 +13,8 @@ use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
 use antnav_plan::aco::{AcoConfig, AcoPlanner, PRESET_NAMES};
 use antnav_plan::metrics::{count_turns, path_length_m};
 use antnav_plan::{
-    IterationSnapshot, NoopObserver, PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner,
+    Dijkstra, IterationSnapshot, NoopObserver, PlanError, PlanObserver, PlanOutcome, PlanRequest,
+    Planner,
 };
 
 fn sim1() -> OccupancyGrid {
@@ -269,4 +270,40 @@ fn seeds_change_the_walks_and_repeat_exactly() {
     let c = p.plan(&req, 2, &mut NoopObserver).unwrap();
     assert_eq!(a, b);
     assert_ne!(a.stats, c.stats);
+}
+
+/// The literature's pheromone-update rules (AS_rank, elitist AS, the MMAS schedule, the p-best
+/// τ_min, reinitialisation, start at τ_max) each change the outcome of `ieaco`, give a path from
+/// S to T no shorter than the optimum, and do not depend on the number of threads.
+#[test]
+fn the_optional_update_rules_are_wired_and_thread_independent() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    let optimum = Dijkstra::new()
+        .plan(&request, 0, &mut NoopObserver)
+        .unwrap()
+        .length_m;
+    let base = small("ieaco", &[])
+        .plan(&request, 4, &mut NoopObserver)
+        .unwrap();
+    let variants: [&[(&str, &str)]; 7] = [
+        &[("deposit", "rank")],
+        &[("deposit", "rank"), ("rank-width", "1")],
+        &[("deposit", "elitist")],
+        &[("deposit", "mmas-schedule")],
+        &[("tau-min-rule", "p-best")],
+        &[("deposit", "iteration-best"), ("mmas-restart", "branching")],
+        &[("mmas-init-max", "true")],
+    ];
+    for extra in variants {
+        let planner = small("ieaco", extra);
+        let run = || planner.plan(&request, 4, &mut NoopObserver).unwrap();
+        let one = in_pool(1, run);
+        assert_eq!(one, in_pool(2, run), "{extra:?}");
+        assert_ne!(one, base, "{extra:?} changed nothing");
+        assert_eq!(one.path.first(), Some(&s));
+        assert_eq!(one.path.last(), Some(&t));
+        assert!(one.length_m >= optimum - 1e-9, "{extra:?}");
+    }
 }

@@ -77,6 +77,47 @@ pub enum DepositRule {
     IterationBest,
     /// `best-so-far`: only the best path so far.
     BestSoFar,
+    /// `rank`: the rank-based Ant System of Bullnheimer, Hartl & Strauss (1999, AS_rank): the
+    /// `rank-width − 1` best ants of the iteration deposit `(w − r) Q/L_r` (r = 1 for the
+    /// best) and the best path so far deposits `w Q/L_best`, with w = `rank-width` (6 in the
+    /// original).
+    Rank,
+    /// `elitist`: the elitist Ant System (Dorigo, Maniezzo & Colorni 1996): every ant that
+    /// reached T deposits as under `all`, and the best path so far takes an extra
+    /// `e Q/L_best`, e = `elitist-weight` (`auto`: the number of moves of the best path, the
+    /// `e = n` of Dorigo & Stützle 2004, Sec. 3.3.2, with n the nodes of a TSP tour).
+    Elitist,
+    /// `mmas-schedule`: Stützle & Hoos (2000, MMAS): one ant deposits, the iteration's best,
+    /// except every `f`-th iteration the best so far, with f = ∞ up to iteration 25, 5 up to
+    /// 75, 3 up to 125, 2 up to 250, then 1 (their schedule for the TSP).
+    MmasSchedule,
+}
+
+/// How τ_min of Eq. 17 is derived from τ_max (the paper writes `τ_max / N` without naming N).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TauMinRule {
+    /// `free-cells`: N is the number of free cells of the map. The default.
+    #[default]
+    FreeCells,
+    /// `p-best`: the rule of Stützle & Hoos (2000): `τ_min = τ_max (1 − p^(1/n)) / ((a − 1)
+    /// p^(1/n))` with p = `p-best` (0.05 in the original), n the number of moves of the best
+    /// path so far (the decisions of one walk) and a the mean number of allowed moves per free
+    /// cell (the choices at one decision): the best path is rebuilt with probability p once
+    /// the field has converged to it.
+    PBest,
+}
+
+/// What the MMAS field does on stagnation (Stützle & Hoos 2000).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MmasRestart {
+    /// `off`: no reinitialisation. The default.
+    #[default]
+    Off,
+    /// `branching`: when the mean λ-branching factor (λ = 0.05) over the cells of the best
+    /// path so far falls to 1 (every cell of that path has a single edge whose τ is above
+    /// `τ_min + λ (τ_max,i − τ_min,i)`), the field is reset to its initial values (Eq. 6–7 or
+    /// uniform) before the clamp; the best path so far is kept.
+    Branching,
 }
 
 /// What an ant does at a dead end (a cell whose allowed moves all lead onto its tabu list).
@@ -177,6 +218,22 @@ pub struct AcoConfig {
     pub mmas: bool,
     /// `deposit`: which ants deposit (Eq. 4–5: all).
     pub deposit: DepositRule,
+    /// `rank-width`: w of the `rank` deposit (Bullnheimer et al. 1999: 6). At least 1.
+    pub rank_width: usize,
+    /// `elitist-weight`: e of the `elitist` deposit; `None` (`auto`) is the number of moves of
+    /// the best path so far.
+    pub elitist_weight: Option<f64>,
+    /// `tau-min-rule`: the N of `τ_min = τ_max / N` (Eq. 17).
+    pub tau_min_rule: TauMinRule,
+    /// `p-best`: p of the `p-best` τ_min rule (Stützle & Hoos 2000: 0.05), in (0, 1).
+    pub p_best: f64,
+    /// `mmas-restart`: reinitialise the field on stagnation (MMAS only).
+    pub mmas_restart: MmasRestart,
+    /// `mmas-init-max`: with MMAS, start the field at τ_max (Stützle & Hoos 2000): after the
+    /// first iteration's ants, before its update, every edge (and the reinitialisation values)
+    /// is multiplied by `τ_max(1) / τ_initial`, so the Eq. 6–7 shape is kept and
+    /// `τ_initial` maps to τ_max. Off by default.
+    pub mmas_init_max: bool,
 
     /// `objective-ranking`: Sec. 4.6, rank ants by the objective R of Eq. 31 (metrics of the
     /// `metrics` module: length, safety, analytic energy; the time term is 0 inside the colony,
@@ -234,6 +291,12 @@ impl AcoConfig {
         "dynamic-until",
         "mmas",
         "deposit",
+        "rank-width",
+        "elitist-weight",
+        "tau-min-rule",
+        "p-best",
+        "mmas-restart",
+        "mmas-init-max",
         "objective-ranking",
         "h-length",
         "h-safety",
@@ -272,6 +335,12 @@ impl AcoConfig {
             dynamic_until: 0.8,
             mmas: false,
             deposit: DepositRule::All,
+            rank_width: 6,
+            elitist_weight: None,
+            tau_min_rule: TauMinRule::FreeCells,
+            p_best: 0.05,
+            mmas_restart: MmasRestart::Off,
+            mmas_init_max: false,
             objective_ranking: false,
             objective: MetricsConfig::default(),
             max_steps: None,
@@ -369,7 +438,40 @@ impl AcoConfig {
                     "all" => DepositRule::All,
                     "iteration-best" => DepositRule::IterationBest,
                     "best-so-far" => DepositRule::BestSoFar,
-                    _ => return Err(bad_choice("deposit", v, "all, iteration-best, best-so-far")),
+                    "rank" => DepositRule::Rank,
+                    "elitist" => DepositRule::Elitist,
+                    "mmas-schedule" => DepositRule::MmasSchedule,
+                    _ => {
+                        return Err(bad_choice(
+                            "deposit",
+                            v,
+                            "all, iteration-best, best-so-far, rank, elitist, mmas-schedule",
+                        ));
+                    }
+                }
+            }
+            "rank-width" => self.rank_width = parse_count("rank-width", v)?,
+            "elitist-weight" => {
+                self.elitist_weight = if v == "auto" {
+                    None
+                } else {
+                    Some(parse_f64("elitist-weight", v)?)
+                }
+            }
+            "tau-min-rule" => {
+                self.tau_min_rule = match v {
+                    "free-cells" => TauMinRule::FreeCells,
+                    "p-best" => TauMinRule::PBest,
+                    _ => return Err(bad_choice("tau-min-rule", v, "free-cells, p-best")),
+                }
+            }
+            "p-best" => self.p_best = parse_f64("p-best", v)?,
+            "mmas-init-max" => self.mmas_init_max = parse_bool("mmas-init-max", v)?,
+            "mmas-restart" => {
+                self.mmas_restart = match v {
+                    "off" => MmasRestart::Off,
+                    "branching" => MmasRestart::Branching,
+                    _ => return Err(bad_choice("mmas-restart", v, "off, branching")),
                 }
             }
             "objective-ranking" => self.objective_ranking = parse_bool("objective-ranking", v)?,
@@ -494,6 +596,18 @@ impl AcoConfig {
             }
             self.objective.energy.validate()?;
             self.objective.safety.validate()?;
+        }
+        if self.rank_width == 0 {
+            return Err(invalid("rank-width", "the rank deposit needs w ≥ 1".into()));
+        }
+        if let Some(e) = self.elitist_weight {
+            non_negative("elitist-weight", e)?;
+        }
+        if !(self.p_best.is_finite() && self.p_best > 0.0 && self.p_best < 1.0) {
+            return Err(invalid(
+                "p-best",
+                format!("{} is not in (0, 1)", self.p_best),
+            ));
         }
         if self.max_steps == Some(0) {
             return Err(invalid(
@@ -654,14 +768,18 @@ mod tests {
             "weight-cache" => "on-demand",
             "dead-end" => "die",
             "deposit" => "iteration-best",
+            "tau-min-rule" => "p-best",
+            "mmas-restart" => "branching",
+            "elitist-weight" => "2",
             "nonuniform-pheromone"
             | "epsilon-greedy"
             | "adaptive-exponents"
             | "multi-objective-heuristic"
             | "dynamic-update"
             | "mmas"
+            | "mmas-init-max"
             | "objective-ranking" => "false",
-            "ants" | "iterations" | "max-steps" => "7",
+            "ants" | "iterations" | "max-steps" | "rank-width" => "7",
             "delta1" | "delta2" | "epsilon-peak" | "dynamic-until" => "0.5",
             "epsilon-centre" => "0.4",
             "alpha-offset" => "1.2",

@@ -24,9 +24,9 @@ use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::ant::{AntScratch, AntWalk, EtaMemo, EtaModel, Transition};
-use super::config::{AcoConfig, DepositRule, WeightCache};
+use super::config::{AcoConfig, DepositRule, MmasRestart, TauMinRule, WeightCache};
 use super::pheromone::PheromoneField;
-use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds};
+use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds, tau_min_p_best};
 use super::stats::{convergence, iteration_stats};
 use super::topology::Topology;
 use crate::metrics::{PathMetrics, count_turns};
@@ -106,6 +106,19 @@ pub(crate) fn run(
     let pool: Mutex<Vec<AntScratch>> = Mutex::new(Vec::new());
     let resolution_m = grid.resolution_m();
     let wants_pheromone = observer.wants_pheromone();
+    // `a` of the p-best rule: the mean number of allowed moves per free cell.
+    let mean_choices = {
+        let (n, total) = topo
+            .allowed
+            .iter()
+            .filter(|&&m| m != 0)
+            .fold((0usize, 0u32), |(n, t), &m| (n + 1, t + m.count_ones()));
+        if n == 0 {
+            0.0
+        } else {
+            f64::from(total) / n as f64
+        }
+    };
 
     let mut best: Option<Best> = None;
     let mut iterations = Vec::with_capacity(big_k);
@@ -211,11 +224,17 @@ pub(crate) fn run(
             (config.rho, config.q)
         };
         match config.deposit {
-            DepositRule::All => {
+            DepositRule::All | DepositRule::Elitist => {
                 for (w, &key) in walks.iter().zip(&keys) {
                     if w.succeeded() {
                         deposit_path(&mut field, &w.cells, &w.dirs, q / key);
                     }
+                }
+                if config.deposit == DepositRule::Elitist
+                    && let Some(b) = &best
+                {
+                    let e = config.elitist_weight.unwrap_or(b.dirs.len() as f64);
+                    deposit_path(&mut field, &b.cells, &b.dirs, e * q / b.key);
                 }
             }
             DepositRule::IterationBest => {
@@ -228,12 +247,69 @@ pub(crate) fn run(
                     deposit_path(&mut field, &b.cells, &b.dirs, q / b.key);
                 }
             }
+            DepositRule::Rank => {
+                let w = config.rank_width;
+                let mut ranked: Vec<usize> =
+                    (0..walks.len()).filter(|&a| walks[a].succeeded()).collect();
+                // Stable: ties keep the ant order.
+                ranked.sort_by(|&a, &b| keys[a].total_cmp(&keys[b]));
+                for (r, &ant) in ranked.iter().take(w - 1).enumerate() {
+                    let weight = (w - 1 - r) as f64;
+                    deposit_path(
+                        &mut field,
+                        &walks[ant].cells,
+                        &walks[ant].dirs,
+                        weight * q / keys[ant],
+                    );
+                }
+                if let Some(b) = &best {
+                    deposit_path(&mut field, &b.cells, &b.dirs, w as f64 * q / b.key);
+                }
+            }
+            DepositRule::MmasSchedule => {
+                let every = match k {
+                    0..=25 => None,
+                    26..=75 => Some(5),
+                    76..=125 => Some(3),
+                    126..=250 => Some(2),
+                    _ => Some(1),
+                };
+                if every.is_some_and(|f| k % f == 0) {
+                    if let Some(b) = &best {
+                        deposit_path(&mut field, &b.cells, &b.dirs, q / b.key);
+                    }
+                } else if let Some((ant, key)) = iteration_best {
+                    deposit_path(&mut field, &walks[ant].cells, &walks[ant].dirs, q / key);
+                }
+            }
         }
         let bounds = match (&best, config.mmas) {
-            (Some(b), true) => Some(tau_bounds(topo.d_st, rho, b.length_cells, topo.free_cells)),
+            (Some(b), true) => {
+                let (lo, hi) = tau_bounds(topo.d_st, rho, b.length_cells, topo.free_cells);
+                let lo = match config.tau_min_rule {
+                    TauMinRule::FreeCells => lo,
+                    TauMinRule::PBest => {
+                        tau_min_p_best(hi, config.p_best, b.dirs.len(), mean_choices)
+                    }
+                };
+                Some((lo, hi))
+            }
             _ => None,
         };
+        if k == 1
+            && config.mmas_init_max
+            && let Some((_, hi)) = bounds
+        {
+            field.scale(hi / config.tau_initial);
+        }
         field.update(rho, bounds);
+        if config.mmas_restart == MmasRestart::Branching
+            && let (Some(b), Some(_)) = (&best, bounds)
+            && field.branching_factor(&topo, &b.cells[..b.cells.len() - 1], 0.05) <= 1.0 + 1e-5
+        {
+            field.reset();
+            field.update(0.0, bounds);
+        }
 
         let stats = iteration_stats(
             k,

@@ -24,7 +24,8 @@ mod stats;
 mod topology;
 
 pub use config::{
-    AcoConfig, BaseHeuristic, DeadEnd, DeltaRule, DepositRule, PRESET_NAMES, TurnAngle, WeightCache,
+    AcoConfig, BaseHeuristic, DeadEnd, DeltaRule, DepositRule, MmasRestart, PRESET_NAMES,
+    TauMinRule, TurnAngle, WeightCache,
 };
 
 use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};

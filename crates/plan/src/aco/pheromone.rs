@@ -11,6 +11,8 @@ use super::topology::Topology;
 #[derive(Debug, Clone)]
 pub(crate) struct PheromoneField {
     ln_tau: Vec<f64>,
+    /// The initial field (for the MMAS reinitialisation).
+    initial: Vec<f64>,
     delta: Vec<f64>,
     touched: Vec<u32>,
 }
@@ -42,9 +44,48 @@ impl PheromoneField {
         }
         Self {
             delta: vec![0.0; ln_tau.len()],
+            initial: ln_tau.clone(),
             ln_tau,
             touched: Vec::new(),
         }
+    }
+
+    /// Puts every edge back to its initial value (MMAS reinitialisation on stagnation).
+    pub fn reset(&mut self) {
+        self.ln_tau.copy_from_slice(&self.initial);
+    }
+
+    /// Multiplies every edge by `factor` (> 0), the initial values included.
+    pub fn scale(&mut self, factor: f64) {
+        let ln = factor.ln();
+        for x in self.ln_tau.iter_mut().chain(self.initial.iter_mut()) {
+            *x += ln;
+        }
+    }
+
+    /// The mean λ-branching factor over `cells` (Gambardella & Dorigo 1995): per cell, the
+    /// number of allowed edges whose τ is at least `τ_min,i + λ (τ_max,i − τ_min,i)`, with the
+    /// extremes taken over that cell's allowed edges. 0 for no cells.
+    pub fn branching_factor(&self, topo: &Topology, cells: &[u32], lambda: f64) -> f64 {
+        if cells.is_empty() {
+            return 0.0;
+        }
+        let mut total = 0usize;
+        for &c in cells {
+            let c = c as usize;
+            // The clamp of Eq. 16 lifts edges that are not allowed to τ_min: skip them.
+            let allowed = (0..8)
+                .filter(|d| topo.allowed[c] & (1 << d) != 0)
+                .map(|d| self.ln_tau[c * 8 + d].exp());
+            let (lo, hi) = allowed
+                .clone()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+                    (lo.min(t), hi.max(t))
+                });
+            let cut = lo + lambda * (hi - lo);
+            total += allowed.filter(|&t| t >= cut).count();
+        }
+        total as f64 / cells.len() as f64
     }
 
     /// `ln τ` of edge `e`.
@@ -135,6 +176,30 @@ mod tests {
         let cells = f.per_cell(&topo);
         // (1,0) is entered from (0,0) by e0 (clamped to 1.0) and from others at ≤ 1.0.
         assert!((cells[1] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn branching_factor_counts_strong_edges_and_reset_restores_the_start() {
+        let g = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        let topo = Topology::new(
+            &g,
+            GridCoord::new(0, 0),
+            GridCoord::new(2, 2),
+            DiagonalRule::NoCornerCutting,
+        );
+        let mut f = PheromoneField::new(&topo, 1.0, false);
+        // (0,0) has 3 allowed edges (E, NE, N), all equal: all three count.
+        assert!((f.branching_factor(&topo, &[0], 0.05) - 3.0).abs() < 1e-12);
+        f.deposit(1, 5.0);
+        f.update(0.5, Some((0.01, 2.0)));
+        // NE is at τ_max = 2, the others at 0.5: cut 0.5 + 0.05 · 1.5 leaves one edge.
+        assert!((f.branching_factor(&topo, &[0], 0.05) - 1.0).abs() < 1e-12);
+        assert_eq!(f.branching_factor(&topo, &[], 0.05), 0.0);
+        f.scale(3.0);
+        assert!((f.tau(1) - 6.0).abs() < 1e-12);
+        f.reset();
+        assert!((f.tau(0) - 3.0).abs() < 1e-12);
+        assert!((f.tau(1) - 3.0).abs() < 1e-12);
     }
 
     #[test]

@@ -101,6 +101,18 @@ pub fn tau_bounds(
     (tau_max / free_cells.max(1) as f64, tau_max)
 }
 
+/// τ_min of Eq. 17 by the rule of Stützle & Hoos (2000, Sec. 3.4): `τ_max (1 − p^(1/n)) /
+/// ((a − 1) p^(1/n))`, with `p` the probability of rebuilding the best path once the field has
+/// converged, `n` the decisions of one walk (moves of the best path) and `a` the mean number of
+/// choices at a decision. `a ≤ 1` or `n = 0` gives τ_max.
+pub fn tau_min_p_best(tau_max: f64, p_best: f64, decisions: usize, mean_choices: f64) -> f64 {
+    if decisions == 0 || mean_choices <= 1.0 {
+        return tau_max;
+    }
+    let root = p_best.powf(1.0 / decisions as f64);
+    (tau_max * (1.0 - root) / ((mean_choices - 1.0) * root)).min(tau_max)
+}
+
 /// The turning angle θ_j of Eq. 12 in the `s-j-t` reading: the deviation of the broken line
 /// S → j → T at j, `π − ∠SjT` in radians (0 on the straight S–T segment, π behind S or
 /// beyond T). Points given in cells; when j coincides with S or T the angle is 0.
@@ -198,6 +210,18 @@ mod tests {
         let (lo, hi) = tau_bounds(19.0 * SQRT_2, 0.3, 29.799, 300);
         close(hi, 19.0 * SQRT_2 / (0.6 * 29.799));
         close(lo, hi / 300.0);
+    }
+
+    #[test]
+    fn the_p_best_rule_of_stutzle_and_hoos() {
+        // n = 28 moves, a = 8 choices, p = 0.05: p^(1/n) = e^(ln 0.05 / 28).
+        let root = (0.05f64.ln() / 28.0).exp();
+        close(
+            tau_min_p_best(1.5, 0.05, 28, 8.0),
+            1.5 * (1.0 - root) / (7.0 * root),
+        );
+        close(tau_min_p_best(1.5, 0.05, 0, 8.0), 1.5);
+        close(tau_min_p_best(1.5, 0.05, 5, 1.0), 1.5);
     }
 
     #[test]
