@@ -2,18 +2,14 @@
 //! `G=[...]` and derived 0/1 rows) to the same 20x20 grids with the obstacle counts of
 //! SOURCES.md. Skips (passes with a note) when the folder is absent.
 
-use std::path::Path;
-
 use antnav_grid::io::matrix::{read_matrix, write_matrix};
 use antnav_grid::{CellState, GridCoord};
 
 #[test]
 fn both_forms_parse_to_the_same_grids_with_the_documented_obstacle_counts() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench-data/aco-maps");
-    if !dir.is_dir() {
-        eprintln!("note: {} absent; ACO map checks skipped", dir.display());
+    let Some(dir) = antnav_testdata::bench_data("aco-maps", "ACO map checks") else {
         return;
-    }
+    };
     // Obstacle counts from SOURCES.md.
     let cases = [
         ("aco20_xuedidi_yiqun2_G", 118),

@@ -8,23 +8,11 @@ use std::path::{Path, PathBuf};
 use antnav_grid::io::movingai::{read_map, read_scen};
 
 fn bench_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench-data/movingai");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("note: {} absent; MovingAI checks skipped", dir.display());
-        None
-    }
+    antnav_testdata::bench_data("movingai", "MovingAI checks")
 }
 
 fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("bench folder readable")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == ext))
-        .collect();
-    v.sort();
-    v
+    antnav_testdata::files_with(dir, ext).expect("bench folder readable")
 }
 
 #[test]

@@ -15,7 +15,7 @@
 // A benchmark fails loudly on missing fixtures.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use antnav_grid::io::matrix::read_matrix;
@@ -26,12 +26,8 @@ use antnav_plan::aco::AcoPlanner;
 use antnav_plan::{NoopObserver, PlanRequest, Planner};
 use criterion::Criterion;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 fn unit_map(name: &str) -> OccupancyGrid {
-    read_matrix(&root().join("worlds").join(name)).expect("map in worlds/")
+    read_matrix(&antnav_testdata::repo_file("worlds").join(name)).expect("map in worlds/")
 }
 
 fn colonies(c: &mut Criterion) {
@@ -129,16 +125,10 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     colonies(&mut c);
     c.final_summary();
-    let folder = root().join("../shared/bench-data/movingai");
     if std::env::var_os("ACO_BENCH_SKIP_MOVINGAI").is_some() {
         return;
     }
-    if folder.is_dir() {
+    if let Some(folder) = antnav_testdata::bench_data("movingai", "MovingAI report") {
         movingai(&folder);
-    } else {
-        println!(
-            "note: {} not found; MovingAI report skipped",
-            folder.display()
-        );
     }
 }

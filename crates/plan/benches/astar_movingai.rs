@@ -12,7 +12,7 @@
 
 use std::hint::black_box;
 use std::ops::Add;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use antnav_grid::io::movingai::{MovingAiScenario, read_map, read_scen};
@@ -86,11 +86,6 @@ fn ours(planner: &AStar, grid: &OccupancyGrid, start: GridCoord, goal: GridCoord
         .map(|o| o.length_m)
 }
 
-fn bench_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench-data/movingai");
-    dir.is_dir().then_some(dir)
-}
-
 fn load(dir: &Path, map: &str) -> Option<(OccupancyGrid, Vec<MovingAiScenario>)> {
     let grid = read_map(&dir.join(map))
         .map_err(|e| eprintln!("note: {e}"))
@@ -147,8 +142,7 @@ fn per_query_medians(map: &str, grid: &OccupancyGrid, scen: &[MovingAiScenario])
 }
 
 fn astar_movingai(c: &mut Criterion) {
-    let Some(dir) = bench_dir() else {
-        eprintln!("note: ../shared/bench-data/movingai absent; astar_movingai benchmark skipped");
+    let Some(dir) = antnav_testdata::bench_data("movingai", "astar_movingai benchmark") else {
         return;
     };
     for map in MAPS {

@@ -14,26 +14,11 @@ const FIRST: usize = 30;
 const LAST: usize = 1;
 
 fn bench_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench-data/movingai");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "note: {} absent; MovingAI optimality checks skipped",
-            dir.display()
-        );
-        None
-    }
+    antnav_testdata::bench_data("movingai", "MovingAI optimality checks")
 }
 
 fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("bench folder readable")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == ext))
-        .collect();
-    v.sort();
-    v
+    antnav_testdata::files_with(dir, ext).expect("bench folder readable")
 }
 
 /// How far a found length may be from the printed optimum: 1e-4, or 0.005 where the file
