@@ -7,6 +7,12 @@
 //! contains one of them. `ACO_TABLE_SEEDS` sets the number of seeds (default 10) and `ACO_TABLE_SEED0` the first
 //! (default 0): seeds `seed0..seed0 + n`. `ACO_TABLE_SET="key=value,..."` overrides
 //! parameters of every preset.
+//!
+//! `ACO_TABLE_MAPS=DIR[:DIR...]` replaces both map sources: the bench then reads every `*.txt`
+//! unit-grid map of those folders instead (0/1 rows, top row first; `# start-cell:` and
+//! `# goal-cell:` header lines as in `worlds/sim1_traps_20x20.txt`, default cell 1 and cell
+//! w·h). Use it to run the table on your own maps, or on held-out maps the defaults were not
+//! tuned on.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -31,12 +37,15 @@ fn header_number(text: &str, key: &str) -> Option<u64> {
         .find_map(|l| l.trim().strip_prefix(key)?.trim().parse().ok())
 }
 
-fn load(path: &Path, default_cells: (u64, u64)) -> Option<MapCase> {
+/// Reads one map; `default_cells` are the start and goal cells when the header names none
+/// (`None`: cell 1 and the last cell, w·h).
+fn load(path: &Path, default_cells: Option<(u64, u64)>) -> Option<MapCase> {
     let grid = read_matrix(path).ok()?;
     let text = std::fs::read_to_string(path).ok()?;
-    let s = header_number(&text, "start-cell:").unwrap_or(default_cells.0);
-    let g = header_number(&text, "goal-cell:").unwrap_or(default_cells.1);
     let (w, h) = (grid.width(), grid.height());
+    let (s0, g0) = default_cells.unwrap_or((1, w as u64 * h as u64));
+    let s = header_number(&text, "start-cell:").unwrap_or(s0);
+    let g = header_number(&text, "goal-cell:").unwrap_or(g0);
     Some(MapCase {
         name: path.file_name()?.to_string_lossy().into_owned(),
         start: coord_from_paper_number(w, h, s).ok()?,
@@ -45,7 +54,37 @@ fn load(path: &Path, default_cells: (u64, u64)) -> Option<MapCase> {
     })
 }
 
+/// Every `*.txt` map of the folders listed in `ACO_TABLE_MAPS` (colon-separated), folder by
+/// folder, sorted by name within each.
+fn maps_from(dirs: &str) -> Vec<MapCase> {
+    let mut out = Vec::new();
+    for dir in dirs.split(':').filter(|d| !d.is_empty()) {
+        let mut files: Vec<PathBuf> = match std::fs::read_dir(dir) {
+            Ok(d) => d.filter_map(|e| e.ok().map(|e| e.path())).collect(),
+            Err(e) => {
+                println!("note: ACO_TABLE_MAPS folder {dir} unreadable: {e}");
+                continue;
+            }
+        };
+        files.retain(|p| p.extension().is_some_and(|x| x == "txt"));
+        files.sort();
+        for p in &files {
+            match load(p, None) {
+                Some(case) => out.push(case),
+                None => println!(
+                    "note: {} is not a readable unit-grid map; skipped",
+                    p.display()
+                ),
+            }
+        }
+    }
+    out
+}
+
 fn maps() -> Vec<MapCase> {
+    if let Ok(dirs) = std::env::var("ACO_TABLE_MAPS") {
+        return maps_from(&dirs);
+    }
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut out = Vec::new();
     let mut ours: Vec<PathBuf> = std::fs::read_dir(root.join("worlds"))
@@ -56,7 +95,7 @@ fn maps() -> Vec<MapCase> {
             .is_some_and(|n| n.to_string_lossy().starts_with("sim"))
     });
     ours.sort();
-    out.extend(ours.iter().filter_map(|p| load(p, (1, 400))));
+    out.extend(ours.iter().filter_map(|p| load(p, Some((1, 400)))));
     let shared = root.join("../shared/bench-data/aco-maps");
     let mut theirs: Vec<PathBuf> = std::fs::read_dir(&shared)
         .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
@@ -66,7 +105,7 @@ fn maps() -> Vec<MapCase> {
     if theirs.is_empty() {
         println!("note: {} not found; shared maps skipped", shared.display());
     }
-    out.extend(theirs.iter().filter_map(|p| load(p, (1, 400))));
+    out.extend(theirs.iter().filter_map(|p| load(p, Some((1, 400)))));
     out
 }
 
