@@ -3,8 +3,9 @@
 //! `cargo bench -p antnav-plan --bench aco_table [-- FILTER...]` prints, for each unit-grid map
 //! of `worlds/` (start and goal from the header) and each 20×20 map of
 //! `../shared/bench-data/aco-maps` (cell 1 → 400), the Dijkstra optimum under both diagonal rules
-//! and one [`RunSummary`] row per preset. FILTER words keep only maps or presets whose name
-//! contains one of them. `ACO_TABLE_SEEDS` sets the number of seeds (default 10) and `ACO_TABLE_SEED0` the first
+//! and one [`RunSummary`] row per preset. A FILTER word that is a preset's name (`aco`,
+//! `ieaco`, ...) keeps that preset; any other word keeps the maps whose file name contains it.
+//! `ACO_TABLE_SEEDS` sets the number of seeds (default 10) and `ACO_TABLE_SEED0` the first
 //! (default 0): seeds `seed0..seed0 + n`. `ACO_TABLE_SET="key=value,..."` overrides
 //! parameters of every preset.
 //!
@@ -14,7 +15,7 @@
 //! w·h). Use it to run the table on your own maps, or on held-out maps the defaults were not
 //! tuned on.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use antnav_grid::io::matrix::read_matrix;
@@ -23,6 +24,7 @@ use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
 use antnav_plan::aco::{AcoPlanner, PRESET_NAMES};
 use antnav_plan::summary::RunSummary;
 use antnav_plan::{Dijkstra, NoopObserver, PlanRequest, Planner};
+use antnav_testdata::{bench_data, files_with, repo_file};
 
 struct MapCase {
     name: String,
@@ -59,15 +61,13 @@ fn load(path: &Path, default_cells: Option<(u64, u64)>) -> Option<MapCase> {
 fn maps_from(dirs: &str) -> Vec<MapCase> {
     let mut out = Vec::new();
     for dir in dirs.split(':').filter(|d| !d.is_empty()) {
-        let mut files: Vec<PathBuf> = match std::fs::read_dir(dir) {
-            Ok(d) => d.filter_map(|e| e.ok().map(|e| e.path())).collect(),
+        let files = match files_with(Path::new(dir), "txt") {
+            Ok(files) => files,
             Err(e) => {
                 println!("note: ACO_TABLE_MAPS folder {dir} unreadable: {e}");
                 continue;
             }
         };
-        files.retain(|p| p.extension().is_some_and(|x| x == "txt"));
-        files.sort();
         for p in &files {
             match load(p, None) {
                 Some(case) => out.push(case),
@@ -85,27 +85,18 @@ fn maps() -> Vec<MapCase> {
     if let Ok(dirs) = std::env::var("ACO_TABLE_MAPS") {
         return maps_from(&dirs);
     }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut out = Vec::new();
-    let mut ours: Vec<PathBuf> = std::fs::read_dir(root.join("worlds"))
-        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
+    let mut ours = files_with(&repo_file("worlds"), "txt").unwrap_or_default();
     ours.retain(|p| {
         p.file_name()
             .is_some_and(|n| n.to_string_lossy().starts_with("sim"))
     });
-    ours.sort();
     out.extend(ours.iter().filter_map(|p| load(p, Some((1, 400)))));
-    let shared = root.join("../shared/bench-data/aco-maps");
-    let mut theirs: Vec<PathBuf> = std::fs::read_dir(&shared)
-        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
-    theirs.retain(|p| p.to_string_lossy().ends_with(".01.txt"));
-    theirs.sort();
-    if theirs.is_empty() {
-        println!("note: {} not found; shared maps skipped", shared.display());
+    if let Some(shared) = bench_data("aco-maps", "the classic ACO maps") {
+        let mut theirs = files_with(&shared, "txt").unwrap_or_default();
+        theirs.retain(|p| p.to_string_lossy().ends_with(".01.txt"));
+        out.extend(theirs.iter().filter_map(|p| load(p, Some((1, 400)))));
     }
-    out.extend(theirs.iter().filter_map(|p| load(p, Some((1, 400)))));
     out
 }
 
@@ -134,7 +125,10 @@ fn main() {
         .skip(1)
         .filter(|a| !a.starts_with('-'))
         .collect();
-    let keep = |name: &str| filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()));
+    let (preset_words, map_words): (Vec<&str>, Vec<&str>) = filters
+        .iter()
+        .map(String::as_str)
+        .partition(|f| PRESET_NAMES.contains(f));
     let seeds: u64 = std::env::var("ACO_TABLE_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -143,11 +137,14 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0);
-    let presets: Vec<&str> = PRESET_NAMES.iter().copied().filter(|p| keep(p)).collect();
-    let presets = if presets.is_empty() {
+    let presets: Vec<&str> = if preset_words.is_empty() {
         PRESET_NAMES.to_vec()
     } else {
-        presets
+        PRESET_NAMES
+            .iter()
+            .copied()
+            .filter(|p| preset_words.contains(p))
+            .collect()
     };
     let overrides: Vec<(String, String)> = std::env::var("ACO_TABLE_SET")
         .unwrap_or_default()
@@ -158,7 +155,7 @@ fn main() {
         })
         .collect();
     for case in maps() {
-        if !filters.is_empty() && !keep(&case.name) && presets.len() == PRESET_NAMES.len() {
+        if !map_words.is_empty() && !map_words.iter().any(|w| case.name.contains(w)) {
             continue;
         }
         for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {

@@ -1,19 +1,23 @@
 //! Planners by name, as the command line and scenario files spell them.
 //!
-//! [`make_planner`] is one `match` on the name; a new planner or preset is one more arm there
-//! and one more entry in [`PLANNER_NAMES`].
+//! [`make_planner`] is one `match` on the name; a new planner is one more arm there and one
+//! more entry in [`SEARCH_NAMES`] (a new colony preset only needs its entry in
+//! [`crate::aco::PRESET_NAMES`]).
 
 use crate::search::{AStar, Dijkstra};
 use crate::{PlanError, Planner};
 
-/// Every name [`make_planner`] accepts, in the order reports list them.
-const PLANNER_NAMES: &[&str] = &[
-    "astar", "dijkstra", "aco", "aco-1", "aco-2", "aco-3", "aco-4", "ieaco", "ieaco-r",
-];
+/// The exact searches [`make_planner`] accepts besides the colony presets.
+const SEARCH_NAMES: &[&str] = &["astar", "dijkstra"];
 
-/// The names [`make_planner`] accepts.
+/// The names [`make_planner`] accepts, in the order reports list them: the exact searches,
+/// then the colony presets.
 pub fn planner_names() -> Vec<&'static str> {
-    PLANNER_NAMES.to_vec()
+    SEARCH_NAMES
+        .iter()
+        .chain(crate::aco::PRESET_NAMES)
+        .copied()
+        .collect()
 }
 
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
@@ -40,7 +44,7 @@ pub fn make_planner(
             name: "planner",
             reason: format!(
                 "unknown planner `{other}` (known: {})",
-                PLANNER_NAMES.join(", ")
+                planner_names().join(", ")
             ),
         }),
     }

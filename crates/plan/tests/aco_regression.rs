@@ -57,7 +57,7 @@ fn hashes(name: &str) -> Vec<u64> {
 fn outcomes_on_the_trap_map_are_pinned() {
     let got = hashes("sim1_traps_20x20.txt");
     println!("sim1 {got:#x?}");
-    let want: [u64; 14] = [
+    let want: [u64; 16] = [
         0x5d64bd6e860ebd0e,
         0x93a5cb2fb9264c23,
         0xa2e58ab60a61484e,
@@ -72,6 +72,8 @@ fn outcomes_on_the_trap_map_are_pinned() {
         0x1183fb89a04298a,
         0x12e21424a42679b2,
         0xfeebf47a3390f518,
+        0xbad7ffbad08a5245,
+        0x2eb6c2a6e6ff1dbc,
     ];
     assert_eq!(got, want);
 }
@@ -80,7 +82,7 @@ fn outcomes_on_the_trap_map_are_pinned() {
 fn outcomes_on_the_30x30_map_are_pinned() {
     let got = hashes("sim3_30x30.txt");
     println!("sim3 {got:#x?}");
-    let want: [u64; 14] = [
+    let want: [u64; 16] = [
         0xc42a03b25658324d,
         0x72017226e9665e0f,
         0x7e159c352a9e47f2,
@@ -95,6 +97,8 @@ fn outcomes_on_the_30x30_map_are_pinned() {
         0x9b54c6d5880efb38,
         0xc72912e8ef780aec,
         0x1c867cf31adfb9f8,
+        0x8b10d656842a7cf4,
+        0x35ee393f5f25f19c,
     ];
     assert_eq!(got, want);
 }
@@ -111,12 +115,6 @@ fn a_full_ieaco_run_is_pinned() {
         let goal = coord_from_paper_number(w, h, (w * h) as u64).unwrap();
         let request = PlanRequest::new(&grid, start, goal);
         let outcome = planner.plan(&request, 1, &mut NoopObserver).unwrap();
-        println!(
-            "TMP {} {} {}",
-            outcome.stats.nodes_expanded,
-            outcome.stats.ants_failed,
-            outcome.path.len()
-        );
         got.push(fnv1a(&format!("{outcome:?}")));
     }
     println!("full {got:#x?}");

@@ -260,8 +260,17 @@ impl Default for AcoConfig {
 }
 
 /// The presets' names, in the order reports list them.
+/// The first seven are the paper's Table 2 ladder; `ieaco-asrank` is our variant (see
+/// [`AcoConfig::preset`]).
 pub const PRESET_NAMES: &[&str] = &[
-    "aco", "aco-1", "aco-2", "aco-3", "aco-4", "ieaco", "ieaco-r",
+    "aco",
+    "aco-1",
+    "aco-2",
+    "aco-3",
+    "aco-4",
+    "ieaco",
+    "ieaco-r",
+    "ieaco-asrank",
 ];
 
 impl AcoConfig {
@@ -354,10 +363,27 @@ impl AcoConfig {
         Self::preset("ieaco").unwrap_or_else(Self::aco)
     }
 
-    /// The preset called `name` (Table 2; see [`PRESET_NAMES`]):
+    /// The preset called `name` (see [`PRESET_NAMES`]). Table 2 of the paper:
     /// `aco` (Eq. 2–5), `aco-1` (+4.1), `aco-2` (+4.2), `aco-3` (+4.3), `aco-4` (+4.4),
     /// `ieaco` (+4.5: dynamic ρ and Q, MMAS) and `ieaco-r` (+4.6: ranking by R).
+    ///
+    /// `ieaco-asrank` is not the paper's algorithm: it is `ieaco` (all of Sec. 4.1–4.5 on)
+    /// with three changes, each a published rule or a value the paper prints:
+    /// `deposit = rank` (AS_rank, Bullnheimer, Hartl & Strauss 1999, w = 6) instead of every
+    /// ant's deposit, `mmas-restart = branching` (the MMAS reinitialisation on stagnation of
+    /// Stützle & Hoos 2000) and `delta-rule = fixed` (Table 5's δ1 = 0.1, δ2 = 0.9) instead of
+    /// Eq. 13. With the paper's all-ant deposit the ε-greedy colony settles on its first
+    /// trap-bound path; these three are what the `aco_table` bench found to lift IEACO
+    /// towards the optimum. They were picked on the maps of that bench (about forty variants
+    /// measured) and then checked on five maps drawn afterwards; README.md has the figures.
     pub fn preset(name: &str) -> Option<Self> {
+        if name == "ieaco-asrank" {
+            let mut c = Self::preset("ieaco")?;
+            c.deposit = DepositRule::Rank;
+            c.mmas_restart = MmasRestart::Branching;
+            c.delta_rule = DeltaRule::Fixed;
+            return Some(c);
+        }
         let level = PRESET_NAMES.iter().position(|&p| p == name)?;
         let mut c = Self::aco();
         c.nonuniform_pheromone = level >= 1;
@@ -713,7 +739,8 @@ mod tests {
                 c.objective_ranking,
             ]
         };
-        for (level, name) in PRESET_NAMES.iter().enumerate() {
+        // The Table 2 ladder: each preset adds one strategy.
+        for (level, name) in PRESET_NAMES[..7].iter().enumerate() {
             let c = AcoConfig::preset(name).unwrap();
             c.validate().unwrap();
             let f = flags(&c);
@@ -724,6 +751,16 @@ mod tests {
             assert_eq!((c.rho, c.q), (0.3, 1.0));
         }
         assert!(AcoConfig::preset("ieaco-x").is_none());
+        // Our variant: `ieaco` with exactly three changes.
+        let mut want = AcoConfig::preset("ieaco").unwrap();
+        want.deposit = DepositRule::Rank;
+        want.mmas_restart = MmasRestart::Branching;
+        want.delta_rule = DeltaRule::Fixed;
+        let got = AcoConfig::preset("ieaco-asrank").unwrap();
+        got.validate().unwrap();
+        assert_eq!(got, want);
+        assert_eq!((got.rank_width, got.delta1, got.delta2), (6, 0.1, 0.9));
+        assert_eq!(PRESET_NAMES.len(), 8);
         assert_eq!(AcoConfig::default(), AcoConfig::preset("ieaco").unwrap());
     }
 
