@@ -12,8 +12,9 @@
 //! `ACO_TABLE_MAPS=DIR[:DIR...]` replaces both map sources: the bench then reads every `*.txt`
 //! unit-grid map of those folders instead (0/1 rows, top row first; `# start-cell:` and
 //! `# goal-cell:` header lines as in `worlds/sim1_traps_20x20.txt`, default cell 1 and cell
-//! w·h). Use it to run the table on your own maps, or on held-out maps the defaults were not
-//! tuned on.
+//! w·h); a relative folder is taken from the repository root. Use it to run the table on your
+//! own maps, or on the held-out maps of `worlds/heldout` (`ACO_TABLE_MAPS=worlds/heldout`),
+//! drawn after the `ieaco-asrank` preset was chosen on the default maps.
 
 use std::path::Path;
 use std::time::Instant;
@@ -61,10 +62,19 @@ fn load(path: &Path, default_cells: Option<(u64, u64)>) -> Option<MapCase> {
 fn maps_from(dirs: &str) -> Vec<MapCase> {
     let mut out = Vec::new();
     for dir in dirs.split(':').filter(|d| !d.is_empty()) {
-        let files = match files_with(Path::new(dir), "txt") {
+        // `cargo bench` runs the bench in crates/plan: relative folders are the repository's.
+        let dir = if Path::new(dir).is_relative() {
+            repo_file(dir)
+        } else {
+            Path::new(dir).to_path_buf()
+        };
+        let files = match files_with(&dir, "txt") {
             Ok(files) => files,
             Err(e) => {
-                println!("note: ACO_TABLE_MAPS folder {dir} unreadable: {e}");
+                println!(
+                    "note: ACO_TABLE_MAPS folder {} unreadable: {e}",
+                    dir.display()
+                );
                 continue;
             }
         };

@@ -107,6 +107,37 @@ fn headers_match_the_map_and_our_dijkstra() {
     }
 }
 
+/// The held-out maps of `worlds/heldout/` (start and goal from their headers): their headers'
+/// optima are our Dijkstra's too, and start and goal are connected under both rules.
+#[test]
+fn held_out_headers_match_our_dijkstra() {
+    let dir = worlds().join("heldout");
+    let files = antnav_testdata::files_with(&dir, "txt").unwrap();
+    assert_eq!(files.len(), 5, "{files:?}");
+    for path in files {
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("# antnav unit-grid map (ours): held-out map"),
+            "{}",
+            path.display()
+        );
+        let m = load(&path);
+        let no_cut = dijkstra(&m, DiagonalRule::NoCornerCutting);
+        let cut = dijkstra(&m, DiagonalRule::CornerCutting);
+        assert!(
+            (no_cut - m.optimum_no_cut).abs() < 5e-7,
+            "{}: {no_cut}",
+            path.display()
+        );
+        assert!(
+            (cut - m.optimum_cut).abs() < 5e-7,
+            "{}: {cut}",
+            path.display()
+        );
+        assert!(cut < no_cut, "{}", path.display());
+    }
+}
+
 /// A walk that always steps to the free, unvisited neighbour nearest the goal (no backtracking)
 /// must get stuck on the trap map: that is what the traps are for.
 #[test]
