@@ -1,16 +1,17 @@
 //! Benchmarks of the colony engine (`cargo bench -p antnav-plan --bench aco`).
 //!
-//! 1. Criterion: one full IEACO run (M = 50, K = 100, default parameters) on the 20×20 trap
-//!    map (`worlds/sim1_traps_20x20.txt`, cell 1 → 400) and on the 30×30 map
-//!    (`worlds/sim3_30x30.txt`, cell 1 → 900), single-threaded (inside a 1-thread rayon pool),
-//!    no corner cutting. Targets: ≤ 5 ms and ≤ 15 ms (median).
+//! 1. Criterion: one full run (M = 50, K = 100, default parameters) of the presets `ieaco` and
+//!    `ieaco-asrank` on the 20×20 trap map (`worlds/sim1_traps_20x20.txt`, cell 1 → 400) and
+//!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), single-threaded (inside a
+//!    1-thread rayon pool), no corner cutting. Targets for IEACO: ≤ 5 ms and ≤ 15 ms (median).
 //! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
 //!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
 //!    (the last ten lines of the `.scen`), IEACO with M = 50, K = 100 and a step cap of
 //!    `max-steps = 4 × the scenario's optimal length` (a wandering ant on a 262 144-cell map
 //!    would otherwise walk up to twice the free cells), two threads. It prints the median gap to
 //!    the optimal length and the median time per plan (targets: ≤ 5 % at ≤ 2 s per plan).
-//!    Skipped with a note when the folder is absent. `ACO_BENCH_SKIP_MOVINGAI=1` skips it.
+//!    Skipped with a note when the folder is absent. `ACO_BENCH_SKIP_MOVINGAI=1` skips it;
+//!    `ACO_BENCH_PRESET=NAME` runs another preset than `ieaco`.
 
 // A benchmark fails loudly on missing fixtures.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -35,24 +36,26 @@ fn colonies(c: &mut Criterion) {
         .num_threads(1)
         .build()
         .unwrap();
-    let planner = AcoPlanner::preset("ieaco", &[]).unwrap();
-    let mut group = c.benchmark_group("ieaco_m50_k100_1thread");
-    group.sample_size(20);
-    group.measurement_time(Duration::from_secs(4));
-    for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {
-        let grid = unit_map(name);
-        let start = coord_from_paper_number(size, size, 1).unwrap();
-        let goal = coord_from_paper_number(size, size, (size * size) as u64).unwrap();
-        let request = PlanRequest::new(&grid, start, goal);
-        let mut seed = 0u64;
-        group.bench_function(name.trim_end_matches(".txt"), |b| {
-            b.iter(|| {
-                seed += 1;
-                pool.install(|| planner.plan(&request, seed, &mut NoopObserver).unwrap())
-            })
-        });
+    for preset in ["ieaco", "ieaco-asrank"] {
+        let planner = AcoPlanner::preset(preset, &[]).unwrap();
+        let mut group = c.benchmark_group(format!("{preset}_m50_k100_1thread"));
+        group.sample_size(20);
+        group.measurement_time(Duration::from_secs(4));
+        for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {
+            let grid = unit_map(name);
+            let start = coord_from_paper_number(size, size, 1).unwrap();
+            let goal = coord_from_paper_number(size, size, (size * size) as u64).unwrap();
+            let request = PlanRequest::new(&grid, start, goal);
+            let mut seed = 0u64;
+            group.bench_function(name.trim_end_matches(".txt"), |b| {
+                b.iter(|| {
+                    seed += 1;
+                    pool.install(|| planner.plan(&request, seed, &mut NoopObserver).unwrap())
+                })
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -66,12 +69,13 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 fn movingai(folder: &Path) {
+    let preset = std::env::var("ACO_BENCH_PRESET").unwrap_or_else(|_| "ieaco".into());
     println!(
-        "\nIEACO on 512x512 MovingAI maps (M = 50, K = 100, max-steps = 4 x optimum, 2 threads)"
+        "\n{preset} on 512x512 MovingAI maps (M = 50, K = 100, max-steps = 4 x optimum, 2 threads)"
     );
     println!(
-        "{:<20} {:>8} {:>10} {:>10} {:>8} {:>9}",
-        "map", "bucket", "optimum", "ieaco", "gap %", "time s"
+        "{:<20} {:>8} {:>10} {:>12} {:>8} {:>9}",
+        "map", "bucket", "optimum", preset, "gap %", "time s"
     );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
@@ -85,7 +89,7 @@ fn movingai(folder: &Path) {
         for s in scen.iter().rev().take(10) {
             let cap = (4.0 * s.optimal_length).ceil() as usize;
             let planner =
-                AcoPlanner::preset("ieaco", &[("max-steps".into(), cap.to_string())]).unwrap();
+                AcoPlanner::preset(&preset, &[("max-steps".into(), cap.to_string())]).unwrap();
             let request = PlanRequest::new(&grid, s.start, s.goal)
                 .with_diagonal(DiagonalRule::NoCornerCutting);
             let t = Instant::now();
@@ -99,7 +103,7 @@ fn movingai(folder: &Path) {
                 Err(e) => (format!("fail: {e}"), f64::INFINITY),
             };
             println!(
-                "{:<20} {:>8} {:>10.2} {:>10} {:>8.2} {:>9.3}",
+                "{:<20} {:>8} {:>10.2} {:>12} {:>8.2} {:>9.3}",
                 map, s.bucket, s.optimal_length, shown, gap, secs
             );
             gaps.push(gap);
