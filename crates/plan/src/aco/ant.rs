@@ -14,7 +14,8 @@
 //! **Weights.** A move's weight `τ^α η^β` is handled as its logarithm, the score
 //! `α ln τ + β ln η`: the argmax of Eq. 8 compares scores, and the roulette of Eq. 2 draws with
 //! weights `exp(score − max score)` (the same probabilities; no underflow). `ln η` is memoised
-//! per iteration and (cell, variant) on small maps, computed at each step on large ones.
+//! per (cell, variant) on small maps (per iteration when it depends on k), computed at each step
+//! on large ones.
 //!
 //! **Randomness.** Each ant draws from its own stream (see `engine`), one 32-bit word for ε and
 //! one for the roulette, so its walk does not depend on other ants or on threads.
@@ -63,6 +64,15 @@ impl EtaModel {
             }
         }
         t
+    }
+
+    /// Whether `ln η` changes with the iteration k (Eq. 13's adaptive δ): if not, a memo of it
+    /// can be kept for the whole plan instead of being cleared every iteration.
+    pub fn depends_on_iteration(&self) -> bool {
+        matches!(
+            self,
+            EtaModel::MultiObjective { delta, .. } if *delta != DeltaRule::Fixed
+        )
     }
 
     /// The model for a base heuristic.
@@ -178,7 +188,8 @@ impl AntScratch {
     }
 }
 
-/// A per-iteration memo of `ln η` per (cell, variant), shared by the ants of an iteration.
+/// A memo of `ln η` per (cell, variant), shared by the ants of an iteration (and kept across
+/// iterations when the heuristic does not depend on k).
 ///
 /// Entries hold the bits of an `f64`, NaN meaning "not computed yet". Any ant may fill an entry,
 /// and every ant computes the same value for it, so which ant (or thread) fills it first cannot

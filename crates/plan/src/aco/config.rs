@@ -142,8 +142,9 @@ pub enum WeightCache {
     /// `on-demand`. The default.
     #[default]
     Auto,
-    /// `table`: memoised per iteration and (cell, variant) (fast on small maps, where ants
-    /// revisit cells; the memo is cleared every iteration).
+    /// `table`: memoised per (cell, variant) (fast on small maps, where ants revisit cells;
+    /// the memo is cleared every iteration when the heuristic depends on k, i.e. under
+    /// Eq. 13's adaptive δ, and kept for the whole plan otherwise).
     Table,
     /// `on-demand`: computed for the candidates at each step (fast on large maps, where
     /// clearing a memo would cost more than the ants save).

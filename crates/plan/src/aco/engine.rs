@@ -142,7 +142,9 @@ pub(crate) fn run(
         let eps0 = config
             .epsilon_greedy
             .then(|| epsilon0(kk, kf, config.epsilon_peak, config.epsilon_centre));
-        if let Some(m) = memo.as_mut() {
+        if let Some(m) = memo.as_mut()
+            && eta.depends_on_iteration()
+        {
             m.clear();
         }
         let walks: Vec<AntWalk> = {
