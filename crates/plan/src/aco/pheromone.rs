@@ -151,15 +151,20 @@ mod tests {
     use super::*;
     use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
 
-    #[test]
-    fn evaporation_deposit_and_clamp_follow_eq_4_and_16() {
+    /// An open 3×3 grid from (0,0) to (2,2), no corner cutting.
+    fn open_3x3() -> Topology {
         let g = OccupancyGrid::new(3, 3, 1.0).unwrap();
-        let topo = Topology::new(
+        Topology::new(
             &g,
             GridCoord::new(0, 0),
             GridCoord::new(2, 2),
             DiagonalRule::NoCornerCutting,
-        );
+        )
+    }
+
+    #[test]
+    fn evaporation_deposit_and_clamp_follow_eq_4_and_16() {
+        let topo = open_3x3();
         let mut f = PheromoneField::new(&topo, 2.0, false);
         let (e0, e1) = (0, 1); // (0,0)→E, (0,0)→NE
         assert!((f.tau(e0) - 2.0).abs() < 1e-12);
@@ -180,13 +185,7 @@ mod tests {
 
     #[test]
     fn branching_factor_counts_strong_edges_and_reset_restores_the_start() {
-        let g = OccupancyGrid::new(3, 3, 1.0).unwrap();
-        let topo = Topology::new(
-            &g,
-            GridCoord::new(0, 0),
-            GridCoord::new(2, 2),
-            DiagonalRule::NoCornerCutting,
-        );
+        let topo = open_3x3();
         let mut f = PheromoneField::new(&topo, 1.0, false);
         // (0,0) has 3 allowed edges (E, NE, N), all equal: all three count.
         assert!((f.branching_factor(&topo, &[0], 0.05) - 3.0).abs() < 1e-12);
