@@ -203,3 +203,28 @@ fn the_trap_map_separates_greedy_from_roulette_transitions() {
         greedy.length_m
     );
 }
+
+/// Another slice of that table: on the trap map, the paper's IEACO (all-ant deposit, Eq. 4–5)
+/// settles above the optimum, and `ieaco-asrank` (rank deposit, MMAS restart, Table 5's δ)
+/// reaches it, with the paper's M = 50 and K = 100 (the bench: 0 and 10 of seeds 0–9).
+#[test]
+fn on_the_trap_map_the_rank_deposit_reaches_the_optimum_and_the_paper_s_does_not() {
+    let traps = load(&worlds().join("sim1_traps_20x20.txt"));
+    let req = PlanRequest::new(&traps.grid, traps.start, traps.goal);
+    let ieaco = AcoPlanner::preset("ieaco", &[]).unwrap();
+    let asrank = AcoPlanner::preset("ieaco-asrank", &[]).unwrap();
+    for seed in 0..3 {
+        let paper = ieaco.plan(&req, seed, &mut NoopObserver).unwrap();
+        assert!(
+            paper.length_m > traps.optimum_no_cut + 1.0,
+            "seed {seed}: {}",
+            paper.length_m
+        );
+        let ranked = asrank.plan(&req, seed, &mut NoopObserver).unwrap();
+        assert!(
+            (ranked.length_m - traps.optimum_no_cut).abs() < 5e-7,
+            "seed {seed}: {}",
+            ranked.length_m
+        );
+    }
+}
