@@ -71,6 +71,9 @@ pub(crate) fn run(
     let grid = request.grid;
     let topo = Topology::new(grid, request.start, request.goal, request.diagonal);
     let mut field = PheromoneField::new(&topo, config.tau_initial, config.nonuniform_pheromone);
+    if config.mmas_restart != MmasRestart::Off {
+        field.keep_initial();
+    }
     let eta = if config.multi_objective_heuristic {
         EtaModel::MultiObjective {
             turn: config.turn_angle,

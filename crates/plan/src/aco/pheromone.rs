@@ -11,8 +11,9 @@ use super::topology::Topology;
 #[derive(Debug, Clone)]
 pub(crate) struct PheromoneField {
     ln_tau: Vec<f64>,
-    /// The initial field (for the MMAS reinitialisation).
-    initial: Vec<f64>,
+    /// The initial field, kept only for the MMAS reinitialisation (see
+    /// [`PheromoneField::keep_initial`]).
+    initial: Option<Vec<f64>>,
     delta: Vec<f64>,
     touched: Vec<u32>,
 }
@@ -44,21 +45,34 @@ impl PheromoneField {
         }
         Self {
             delta: vec![0.0; ln_tau.len()],
-            initial: ln_tau.clone(),
+            initial: None,
             ln_tau,
             touched: Vec::new(),
         }
     }
 
-    /// Puts every edge back to its initial value (MMAS reinitialisation on stagnation).
+    /// Keeps a copy of the field as it is now, for [`PheromoneField::reset`] (a copy as large
+    /// as the field, so only plans that may reset it pay for it).
+    pub fn keep_initial(&mut self) {
+        self.initial = Some(self.ln_tau.clone());
+    }
+
+    /// Puts every edge back to the values kept by [`PheromoneField::keep_initial`] (MMAS
+    /// reinitialisation on stagnation); without them, nothing changes.
     pub fn reset(&mut self) {
-        self.ln_tau.copy_from_slice(&self.initial);
+        if let Some(initial) = &self.initial {
+            self.ln_tau.copy_from_slice(initial);
+        }
     }
 
     /// Multiplies every edge by `factor` (> 0), the initial values included.
     pub fn scale(&mut self, factor: f64) {
         let ln = factor.ln();
-        for x in self.ln_tau.iter_mut().chain(self.initial.iter_mut()) {
+        for x in self
+            .ln_tau
+            .iter_mut()
+            .chain(self.initial.iter_mut().flatten())
+        {
             *x += ln;
         }
     }
@@ -187,6 +201,7 @@ mod tests {
     fn branching_factor_counts_strong_edges_and_reset_restores_the_start() {
         let topo = open_3x3();
         let mut f = PheromoneField::new(&topo, 1.0, false);
+        f.keep_initial();
         // (0,0) has 3 allowed edges (E, NE, N), all equal: all three count.
         assert!((f.branching_factor(&topo, &[0], 0.05) - 3.0).abs() < 1e-12);
         f.deposit(1, 5.0);
