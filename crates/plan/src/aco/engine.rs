@@ -109,18 +109,10 @@ pub(crate) fn run(
     let pool: Mutex<Vec<AntScratch>> = Mutex::new(Vec::new());
     let resolution_m = grid.resolution_m();
     let wants_pheromone = observer.wants_pheromone();
-    // `a` of the p-best rule: the mean number of allowed moves per free cell.
-    let mean_choices = {
-        let (n, total) = topo
-            .allowed
-            .iter()
-            .filter(|&&m| m != 0)
-            .fold((0usize, 0u32), |(n, t), &m| (n + 1, t + m.count_ones()));
-        if n == 0 {
-            0.0
-        } else {
-            f64::from(total) / n as f64
-        }
+    // `a` of the p-best rule (only that rule reads it; a pass over every cell on large maps).
+    let mean_choices = match config.tau_min_rule {
+        TauMinRule::PBest => topo.mean_allowed_moves(),
+        TauMinRule::FreeCells => 0.0,
     };
 
     let mut best: Option<Best> = None;

@@ -131,6 +131,20 @@ impl Topology {
         }
     }
 
+    /// The mean number of allowed moves out of a free cell (0 on a map without moves).
+    pub fn mean_allowed_moves(&self) -> f64 {
+        let (n, total) = self
+            .allowed
+            .iter()
+            .filter(|&&m| m != 0)
+            .fold((0usize, 0u32), |(n, t), &m| (n + 1, t + m.count_ones()));
+        if n == 0 {
+            0.0
+        } else {
+            f64::from(total) / n as f64
+        }
+    }
+
     /// The neighbour of `cell` in direction `dir` (the move must be allowed).
     #[inline]
     pub fn step(&self, cell: u32, dir: usize) -> u32 {
@@ -170,6 +184,8 @@ mod tests {
         let cut = Topology::new(&g, s, t, DiagonalRule::CornerCutting);
         assert_eq!(cut.allowed[1], 0b0001_1000);
         assert_eq!(no_cut.free_cells, 3);
+        // Allowed moves: (0,0) E and N, (1,0) W, (0,1) S: 4 over 3 free cells.
+        assert_eq!(no_cut.mean_allowed_moves(), 4.0 / 3.0);
         assert_eq!(no_cut.free_neighbours[0], 2);
         assert_eq!(no_cut.direction(0, 1), Some(0));
         assert_eq!(no_cut.step(1, 4), 0);
