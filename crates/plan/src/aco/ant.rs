@@ -489,9 +489,8 @@ mod tests {
     /// . # . .
     /// . # # T
     /// ```
-    /// A pocket to the left: an ant that goes down first must back out.
-    #[test]
-    fn ants_back_out_of_dead_ends_and_never_repeat_a_cell() {
+    /// A pocket to the left: an ant that goes down first must back out. No corner cutting.
+    fn pocket_map() -> Topology {
         #[rustfmt::skip]
         let rows = vec![
             F, F, F, O,
@@ -501,7 +500,13 @@ mod tests {
         ];
         let g = OccupancyGrid::from_rows_top_first(4, 4, 1.0, rows).unwrap();
         let (s, t) = (GridCoord::new(0, 3), GridCoord::new(3, 0));
-        let topo = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
+        Topology::new(&g, s, t, DiagonalRule::NoCornerCutting)
+    }
+
+    /// On the pocket map, an ant that goes down first must back out.
+    #[test]
+    fn ants_back_out_of_dead_ends_and_never_repeat_a_cell() {
+        let topo = pocket_map();
         let field = PheromoneField::new(&topo, 1.0, false);
         let memo = EtaMemo::new(topo.cells);
         let tr = Transition::new(
@@ -553,16 +558,7 @@ mod tests {
     /// at its bottom instead of backing out; the others never step back.
     #[test]
     fn with_die_ants_fail_in_dead_ends() {
-        #[rustfmt::skip]
-        let rows = vec![
-            F, F, F, O,
-            F, O, F, O,
-            F, O, F, F,
-            F, O, O, F,
-        ];
-        let g = OccupancyGrid::from_rows_top_first(4, 4, 1.0, rows).unwrap();
-        let (s, t) = (GridCoord::new(0, 3), GridCoord::new(3, 0));
-        let topo = Topology::new(&g, s, t, DiagonalRule::NoCornerCutting);
+        let topo = pocket_map();
         let field = PheromoneField::new(&topo, 1.0, false);
         let mut tr = Transition::new(
             &topo,
