@@ -39,19 +39,19 @@ pub enum Contact {
 }
 
 /// One convex part of an obstacle, in parry2d form, placed by `reference_m`.
-struct Part {
+pub(crate) struct Part {
     /// World position of the part's local origin.
-    reference_m: Point2<f64>,
+    pub(crate) reference_m: Point2<f64>,
     /// Rotation of the local frame.
-    yaw_rad: f64,
+    pub(crate) yaw_rad: f64,
     /// The part in its local frame.
-    shape: Box<dyn ParryShape>,
+    pub(crate) shape: Box<dyn ParryShape>,
     /// World bounding box.
-    aabb: Bounds,
+    pub(crate) aabb: Bounds,
 }
 
 /// The parts whose union is `shape`.
-fn parts_of(shape: &Shape) -> Result<Vec<Part>, String> {
+pub(crate) fn parts_of(shape: &Shape) -> Result<Vec<Part>, String> {
     shape.validate()?;
     Ok(match shape {
         Shape::Rectangle {
