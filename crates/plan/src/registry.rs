@@ -50,6 +50,30 @@ pub fn make_planner(
     }
 }
 
+/// [`make_planner`], with the colony presets' objective R (Eq. 31, used when
+/// `objective-ranking` is on, as in `ieaco-r`) scored with `objective`: the robot's own energy
+/// constants (calibrated by the caller), safety radius and weights. The exact searches have no
+/// objective and ignore it.
+pub fn make_planner_for(
+    name: &str,
+    overrides: &[(String, String)],
+    objective: &crate::metrics::MetricsConfig,
+) -> Result<Box<dyn Planner>, PlanError> {
+    if crate::aco::PRESET_NAMES.contains(&name) {
+        let mut config =
+            crate::aco::AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
+                name: "planner",
+                reason: format!("unknown ACO preset `{name}`"),
+            })?;
+        config.objective = *objective;
+        return Ok(Box::new(crate::aco::AcoPlanner::new(
+            name,
+            config.with_overrides(overrides)?,
+        )?));
+    }
+    make_planner(name, overrides)
+}
+
 /// Fails when a planner without parameters is given any override.
 fn reject_overrides(planner: &str, overrides: &[(String, String)]) -> Result<(), PlanError> {
     match overrides.first() {
@@ -112,5 +136,30 @@ mod tests {
                 "{reason}"
             );
         }
+    }
+
+    #[test]
+    fn make_planner_for_hands_the_objective_to_the_colony() {
+        let mut objective = crate::metrics::MetricsConfig::default();
+        objective.energy.voltage_v = -1.0;
+        // ieaco-r ranks ants by R, so it validates the energy constants it was given ...
+        let Err(PlanError::InvalidParameter { name, .. }) =
+            make_planner_for("ieaco-r", &[], &objective)
+        else {
+            panic!("ieaco-r must check the objective it is given");
+        };
+        assert_eq!(name, "voltage_v");
+        // ... while presets that rank by length and the exact searches do not use it.
+        assert!(make_planner_for("ieaco", &[], &objective).is_ok());
+        assert!(make_planner_for("astar", &[], &objective).is_ok());
+        // Overrides still apply and are checked.
+        assert!(
+            make_planner_for(
+                "ieaco-r",
+                &[("ants".into(), "0".into())],
+                &Default::default()
+            )
+            .is_err()
+        );
     }
 }
