@@ -272,22 +272,21 @@ impl Tracker {
             self.goal_reached = true;
         }
 
-        let (status, command) = if self.goal_reached {
-            (TrackStatus::GoalReached, self.decelerate(last, dt_s))
+        // Each mode gives its status, the command, and the command it would give without
+        // acceleration limits (where the robot is heading), which is checked for collisions too.
+        let (status, command, intended) = if self.goal_reached {
+            let stop = self.decelerate(last, dt_s);
+            (TrackStatus::GoalReached, stop, stop)
         } else if let (true, Some(error_rad)) = (xy_reached, yaw_error_rad) {
-            (
-                TrackStatus::RotatingToGoal,
-                self.rotate(error_rad, last, dt_s),
-            )
+            let turn = self.rotate(error_rad, last, dt_s);
+            (TrackStatus::RotatingToGoal, turn, turn)
         } else {
             let angle_to_steering_rad = steering_robot_m.y.atan2(steering_robot_m.x);
             if self.params.use_rotate_to_heading
                 && angle_to_steering_rad.abs() > self.params.rotate_to_heading_min_angle
             {
-                (
-                    TrackStatus::RotatingToHeading,
-                    self.rotate(angle_to_steering_rad, last, dt_s),
-                )
+                let turn = self.rotate(angle_to_steering_rad, last, dt_s);
+                (TrackStatus::RotatingToHeading, turn, turn)
             } else {
                 let approach_scale = approach_velocity_scaling(
                     remaining_m,
@@ -316,7 +315,11 @@ impl Tracker {
                     self.angular_accel_radps2(),
                     dt_s,
                 );
-                (TrackStatus::Following, command)
+                let intended = VelocityCommand {
+                    linear_mps,
+                    angular_radps: linear_mps * curvature,
+                };
+                (TrackStatus::Following, command, intended)
             }
         };
         let command = VelocityCommand {
@@ -330,25 +333,30 @@ impl Tracker {
             ),
         };
 
-        let (status, command) = if self.params.use_collision_detection
-            && status != TrackStatus::GoalReached
-            && first_collision_on_arc(
-                world_from_robot,
-                command,
-                &ArcCheck {
+        // Forward collision check of the commanded arc and, while following, of the arc the
+        // robot is accelerating towards: checking only the acceleration-limited command lets a
+        // robot that has just stopped creep on, since its short first arc misses the obstacle.
+        let (status, command) =
+            if self.params.use_collision_detection && status != TrackStatus::GoalReached {
+                let check = ArcCheck {
                     max_time_s: self.params.max_allowed_time_to_collision_up_to_carrot,
                     max_distance_m: (carrot_world_m - position).norm(),
                     resolution_m: self.params.collision_check_resolution,
                     circumscribed_radius_m: self.params.circumscribed_radius,
-                },
-                collision,
-            )
-            .is_some()
-        {
-            (TrackStatus::CollisionAhead, self.decelerate(last, dt_s))
-        } else {
-            (status, command)
-        };
+                };
+                let blocked = first_collision_on_arc(world_from_robot, command, &check, collision)
+                    .is_some()
+                    || (intended != command
+                        && first_collision_on_arc(world_from_robot, intended, &check, collision)
+                            .is_some());
+                if blocked {
+                    (TrackStatus::CollisionAhead, self.decelerate(last, dt_s))
+                } else {
+                    (status, command)
+                }
+            } else {
+                (status, command)
+            };
 
         self.last_command = Some(command);
         TrackOutput {

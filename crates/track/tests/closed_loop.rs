@@ -173,26 +173,38 @@ fn no_corner_cutting_into_an_obstacle_inside_the_corner() {
         rects: vec![block],
         radius_m: ROBOT_RADIUS_M,
     };
-    let mut robot = Robot::at(0.0, 0.0, 0.0);
-    let run = drive(
-        burger_params(),
-        &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0)],
-        None,
-        &mut robot,
-        &world,
-        40.0,
-    );
-    println!(
-        "min clearance {:.4} m, collision stops {}",
-        run.min_clearance_m,
-        run.ticks
+    for scaled in [false, true] {
+        let mut params = burger_params();
+        params.use_velocity_scaled_lookahead_dist = scaled;
+        let mut robot = Robot::at(0.0, 0.0, 0.0);
+        let run = drive(
+            params,
+            &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0)],
+            None,
+            &mut robot,
+            &world,
+            40.0,
+        );
+        // How far inside the corner the robot got: beyond both legs' lines (y > 0, x < 2).
+        let cut_m = run
+            .ticks
             .iter()
-            .filter(|t| t.status == TrackStatus::CollisionAhead)
-            .count()
-    );
-    assert!(run.min_clearance_m > 0.0, "the footprint enters the block");
-    assert!(!run.any(TrackStatus::CollisionAhead));
-    reached_once_and_stays(&run);
+            .map(|t| t.position.y.min(2.0 - t.position.x))
+            .fold(0.0, f64::max);
+        println!(
+            "velocity-scaled lookahead {scaled}: cut {cut_m:.4} m into the corner, min clearance {:.4} m",
+            run.min_clearance_m
+        );
+        assert!(
+            run.min_clearance_m > 0.0,
+            "the footprint enters the block (scaled: {scaled})"
+        );
+        assert!(
+            !run.any(TrackStatus::CollisionAhead),
+            "collision stop (scaled: {scaled})"
+        );
+        reached_once_and_stays(&run);
+    }
 }
 
 /// A 90° corner in a 1 m wide corridor.
@@ -206,22 +218,28 @@ fn turns_a_right_angle_in_a_one_metre_corridor() {
         ],
         radius_m: ROBOT_RADIUS_M,
     };
-    let mut robot = Robot::at(-0.5, 0.0, 0.0);
-    let run = drive(
-        burger_params(),
-        &[(-0.5, 0.0), (2.0, 0.0), (2.0, 2.5)],
-        None,
-        &mut robot,
-        &world,
-        40.0,
-    );
-    println!("corridor: min clearance {:.4} m", run.min_clearance_m);
-    assert!(run.min_clearance_m > 0.0, "the footprint touches a wall");
-    assert!(
-        !run.any(TrackStatus::CollisionAhead),
-        "false collision stop in the corridor"
-    );
-    reached_once_and_stays(&run);
+    for late in [false, true] {
+        let mut robot = Robot::at(-0.5, 0.0, 0.0);
+        robot.one_tick_late = late;
+        let run = drive(
+            burger_params(),
+            &[(-0.5, 0.0), (2.0, 0.0), (2.0, 2.5)],
+            None,
+            &mut robot,
+            &world,
+            40.0,
+        );
+        println!(
+            "corridor (late {late}): min clearance {:.4} m",
+            run.min_clearance_m
+        );
+        assert!(run.min_clearance_m > 0.0, "the footprint touches a wall");
+        assert!(
+            !run.any(TrackStatus::CollisionAhead),
+            "false collision stop in the corridor"
+        );
+        reached_once_and_stays(&run);
+    }
 }
 
 /// Nav2 #4266, #5166: false "collision ahead" stops in doorways. A 0.8 m door in a 0.1 m wall,
@@ -235,25 +253,31 @@ fn passes_a_0p8m_doorway_without_a_false_collision_stop() {
         ],
         radius_m: ROBOT_RADIUS_M,
     };
-    let mut robot = Robot::at(0.0, 0.8, -0.5);
-    let run = drive(
-        burger_params(),
-        &[(0.0, 0.8), (1.4, 0.0), (3.5, 0.0)],
-        None,
-        &mut robot,
-        &world,
-        40.0,
-    );
-    println!("doorway: min clearance {:.4} m", run.min_clearance_m);
-    assert!(
-        run.min_clearance_m > 0.0,
-        "the footprint touches the door frame"
-    );
-    assert!(
-        !run.any(TrackStatus::CollisionAhead),
-        "false collision stop in the doorway"
-    );
-    reached_once_and_stays(&run);
+    for late in [false, true] {
+        let mut robot = Robot::at(0.0, 0.8, -0.5);
+        robot.one_tick_late = late;
+        let run = drive(
+            burger_params(),
+            &[(0.0, 0.8), (1.4, 0.0), (3.5, 0.0)],
+            None,
+            &mut robot,
+            &world,
+            40.0,
+        );
+        println!(
+            "doorway (late {late}): min clearance {:.4} m",
+            run.min_clearance_m
+        );
+        assert!(
+            run.min_clearance_m > 0.0,
+            "the footprint touches the door frame"
+        );
+        assert!(
+            !run.any(TrackStatus::CollisionAhead),
+            "false collision stop in the doorway"
+        );
+        reached_once_and_stays(&run);
+    }
 }
 
 /// The path leaves backwards: the robot turns round in place first, then drives to the goal.

@@ -207,3 +207,52 @@ fn stateful_goal_checker_latches_xy_and_turns_to_the_goal_yaw() {
     assert!(!out.xy_goal_reached);
     assert_ne!(out.status, TrackStatus::GoalReached);
 }
+
+#[test]
+fn non_stateful_goal_checker_lets_go_of_xy() {
+    let mut params = TrackerParams::for_robot(&burger());
+    params.stateful_goal_checker = false;
+    let mut tracker = Tracker::new(params, burger()).unwrap();
+    let goal = Goal {
+        position_world_m: p(1.0, 0.0),
+        yaw_rad: Some(1.0),
+    };
+    tracker.set_path(
+        TrackPath::new(vec![p(0.0, 0.0), p(1.0, 0.0)]).unwrap(),
+        goal,
+    );
+    let near = Isometry2::new(Vector2::new(0.8, 0.0), 0.0);
+    let out = tracker.compute(&near, VelocityCommand::ZERO, &NoObstacles, 0.05);
+    assert_eq!(out.status, TrackStatus::RotatingToGoal);
+    // 0.3 m away (> 0.25): no longer within xy, so it drives again (carrot 0.3 m ahead, 0.5 rad
+    // to the right: below 0.785).
+    let away = Isometry2::new(Vector2::new(0.7, 0.0), 0.5);
+    let out = tracker.compute(&away, VelocityCommand::ZERO, &NoObstacles, 0.05);
+    assert!(!out.xy_goal_reached);
+    assert_eq!(out.status, TrackStatus::Following);
+}
+
+#[test]
+fn interpolation_after_the_goal_steers_beyond_the_path_end() {
+    let mut params = TrackerParams::for_robot(&burger());
+    params.interpolate_curvature_after_goal = true;
+    params.use_collision_detection = false;
+    let mut tracker = Tracker::new(params, burger()).unwrap();
+    let goal = Goal {
+        position_world_m: p(1.0, 0.0),
+        yaw_rad: None,
+    };
+    tracker.set_path(
+        TrackPath::new(vec![p(0.0, 0.0), p(1.0, 0.0)]).unwrap(),
+        goal,
+    );
+    // Progress 0.7, lookahead 0.6: 0.3 m past the end. Carrot at the end, steering at (1.3, 0).
+    let pose = Isometry2::new(Vector2::new(0.7, 0.1), 0.0);
+    let out = tracker.compute(&pose, VelocityCommand::ZERO, &NoObstacles, 0.05);
+    assert_eq!(out.status, TrackStatus::Following);
+    assert!((out.progress_m - 0.7).abs() < 1e-12);
+    assert_eq!(out.carrot_world_m, p(1.0, 0.0));
+    assert!((out.steering_point_world_m - p(1.3, 0.0)).norm() < 1e-12);
+    // In the robot frame (0.6, −0.1): κ = −0.2/0.37.
+    assert!((out.curvature_per_m + 0.2 / 0.37).abs() < 1e-12);
+}
