@@ -13,6 +13,7 @@ pub use request::{
 
 pub mod aco;
 pub mod metrics;
+pub mod postprocess;
 pub mod registry;
 pub mod search;
 pub mod summary;
