@@ -76,8 +76,8 @@ pub fn pose_along_arc(
 /// The first collision of the current pose or of the arc of `command` projected forward.
 ///
 /// Samples lie `resolution_m / (|v| + r·|ω|)` apart in time, so no footprint point within the
-/// circumscribed radius r moves more than `resolution_m` between two; they run up to
-/// `max_time_s` and end once the robot origin is more than `max_distance_m` from the start
+/// circumscribed radius r moves more than `resolution_m` between two; they run up to and
+/// include `max_time_s` and end once the robot origin is more than `max_distance_m` from the start
 /// (Nav2 checks up to the carrot distance). A command that does not move checks the current
 /// pose only.
 pub fn first_collision_on_arc(
@@ -101,10 +101,9 @@ pub fn first_collision_on_arc(
     let start = world_from_robot.translation.vector;
     let mut k = 1u64;
     loop {
-        let time_s = k as f64 * step_s;
-        if time_s > check.max_time_s {
-            return None;
-        }
+        // The last sample lies at the horizon itself, so a horizon shorter than one step is
+        // still checked.
+        let time_s = (k as f64 * step_s).min(check.max_time_s);
         let pose = pose_along_arc(world_from_robot, command, time_s);
         if (pose.translation.vector - start).norm() > check.max_distance_m {
             return None;
@@ -114,6 +113,9 @@ pub fn first_collision_on_arc(
                 time_s,
                 world_from_robot: pose,
             });
+        }
+        if time_s >= check.max_time_s {
+            return None;
         }
         k += 1;
     }

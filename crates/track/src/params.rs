@@ -51,6 +51,11 @@ pub struct TrackerParams {
     pub use_collision_detection: bool,
     /// How far ahead in time the commanded arc is checked, s (Nav2: 1.0); never past the carrot.
     pub max_allowed_time_to_collision_up_to_carrot: f64,
+    /// When the arc towards the carrot collides, retry with the lookahead shortened to 3/4, 1/2
+    /// and 1/4 (never below `max_allowed_time_to_collision_up_to_carrot·desired_linear_vel`)
+    /// before stopping with `CollisionAhead`: the chord to a far carrot cuts corners. Not a Nav2
+    /// parameter (Nav2 stops at once); default true.
+    pub shorten_lookahead_on_collision: bool,
     /// Arc length ahead of the last progress point searched for the robot's closest path point, m.
     /// Nav2 defaults to half the local costmap's size; 1.5 is that for the 3 m local costmap of
     /// Nav2's TurtleBot3 parameters.
@@ -97,6 +102,7 @@ impl Default for TrackerParams {
             min_approach_linear_velocity: 0.05,
             use_collision_detection: true,
             max_allowed_time_to_collision_up_to_carrot: 1.0,
+            shorten_lookahead_on_collision: true,
             max_robot_pose_search_dist: 1.5,
             interpolate_curvature_after_goal: false,
             collision_check_resolution: 0.05,
@@ -110,7 +116,7 @@ impl Default for TrackerParams {
 }
 
 /// Every parameter name [`TrackerParams::set`] accepts, in declaration order.
-const NAMES: [&str; 25] = [
+const NAMES: [&str; 26] = [
     "desired_linear_vel",
     "lookahead_dist",
     "min_lookahead_dist",
@@ -128,6 +134,7 @@ const NAMES: [&str; 25] = [
     "min_approach_linear_velocity",
     "use_collision_detection",
     "max_allowed_time_to_collision_up_to_carrot",
+    "shorten_lookahead_on_collision",
     "max_robot_pose_search_dist",
     "interpolate_curvature_after_goal",
     "collision_check_resolution",
@@ -201,8 +208,8 @@ impl TrackerParams {
         params
     }
 
-    /// Every name [`TrackerParams::set`] accepts (Nav2's names, plus `collision_check_resolution`
-    /// and `circumscribed_radius`).
+    /// Every name [`TrackerParams::set`] accepts (Nav2's names, plus `collision_check_resolution`,
+    /// `circumscribed_radius` and `shorten_lookahead_on_collision`).
     pub fn names() -> &'static [&'static str] {
         &NAMES
     }
@@ -240,6 +247,7 @@ impl TrackerParams {
             "max_allowed_time_to_collision_up_to_carrot" => {
                 self.max_allowed_time_to_collision_up_to_carrot = number()?;
             }
+            "shorten_lookahead_on_collision" => self.shorten_lookahead_on_collision = flag()?,
             "max_robot_pose_search_dist" => self.max_robot_pose_search_dist = number()?,
             "interpolate_curvature_after_goal" => self.interpolate_curvature_after_goal = flag()?,
             "collision_check_resolution" => self.collision_check_resolution = number()?,

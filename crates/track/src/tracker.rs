@@ -243,18 +243,6 @@ impl Tracker {
         } else {
             self.params.lookahead_dist
         };
-        let carrot_s_m = self.progress_m + lookahead_m;
-        let carrot_world_m = path.point_at(carrot_s_m);
-        let steering_point_world_m = match path.direction_at(length_m) {
-            Some(direction)
-                if self.params.interpolate_curvature_after_goal && carrot_s_m > length_m =>
-            {
-                path.end() + direction * (carrot_s_m - length_m)
-            }
-            _ => carrot_world_m,
-        };
-        let steering_robot_m = world_from_robot.inverse_transform_point(&steering_point_world_m);
-        let curvature = curvature_per_m(&steering_robot_m);
         let distance_to_goal_m = (goal.position_world_m - position).norm();
 
         // Stateful goal checker: xy counts only once the carrot has reached the path end, so a
@@ -272,57 +260,171 @@ impl Tracker {
             self.goal_reached = true;
         }
 
-        // Each mode gives its status, the command, and the command it would give without
-        // acceleration limits (where the robot is heading), which is checked for collisions too.
-        let (status, command, intended) = if self.goal_reached {
-            let stop = self.decelerate(last, dt_s);
-            (TrackStatus::GoalReached, stop, stop)
+        let nominal = self.steer(path, world_from_robot, lookahead_m, remaining_m, last, dt_s);
+        let check = |step: &Steer| ArcCheck {
+            max_time_s: self.params.max_allowed_time_to_collision_up_to_carrot,
+            max_distance_m: (step.carrot_world_m - position).norm(),
+            resolution_m: self.params.collision_check_resolution,
+            circumscribed_radius_m: self.params.circumscribed_radius,
+        };
+        // Forward collision check of the commanded arc and, while following, of the arc the
+        // robot is accelerating towards: checking only the acceleration-limited command lets a
+        // robot that has just stopped creep on, since its short first arc misses the obstacle.
+        let blocked = |step: &Steer, command: VelocityCommand, intended: VelocityCommand| {
+            let check = check(step);
+            first_collision_on_arc(world_from_robot, command, &check, collision).is_some()
+                || (intended != command
+                    && first_collision_on_arc(world_from_robot, intended, &check, collision)
+                        .is_some())
+        };
+
+        let (status, command, used) = if self.goal_reached {
+            (
+                TrackStatus::GoalReached,
+                self.decelerate(last, dt_s),
+                nominal,
+            )
         } else if let (true, Some(error_rad)) = (xy_reached, yaw_error_rad) {
             let turn = self.rotate(error_rad, last, dt_s);
-            (TrackStatus::RotatingToGoal, turn, turn)
-        } else {
-            let angle_to_steering_rad = steering_robot_m.y.atan2(steering_robot_m.x);
-            if self.params.use_rotate_to_heading
-                && angle_to_steering_rad.abs() > self.params.rotate_to_heading_min_angle
-            {
-                let turn = self.rotate(angle_to_steering_rad, last, dt_s);
-                (TrackStatus::RotatingToHeading, turn, turn)
+            if self.params.use_collision_detection && blocked(&nominal, turn, in_place(turn)) {
+                (
+                    TrackStatus::CollisionAhead,
+                    self.decelerate(last, dt_s),
+                    nominal,
+                )
             } else {
-                let approach_scale = approach_velocity_scaling(
-                    remaining_m,
-                    (path.end() - position).norm(),
-                    self.params.approach_velocity_scaling_dist,
-                );
-                let mut linear_mps = regulated_linear_vel_mps(
-                    self.params.desired_linear_vel,
-                    curvature,
-                    self.params.use_regulated_linear_velocity_scaling,
-                    self.params.regulated_linear_scaling_min_radius,
-                    self.params.regulated_linear_scaling_min_speed,
-                    approach_scale,
-                    self.params.min_approach_linear_velocity,
-                );
-                // Keep the arc within the robot's top yaw rate by slowing down.
-                if (linear_mps * curvature).abs() > self.limits.max_angular_vel_radps {
-                    linear_mps = self.limits.max_angular_vel_radps / curvature.abs();
-                }
-                let command = limit_along_arc(
-                    linear_mps,
-                    curvature,
-                    last,
-                    self.limits.max_linear_accel_mps2,
-                    self.limits.max_linear_decel_mps2,
-                    self.angular_accel_radps2(),
-                    dt_s,
-                );
-                let intended = VelocityCommand {
-                    linear_mps,
-                    angular_radps: linear_mps * curvature,
-                };
-                (TrackStatus::Following, command, intended)
+                (TrackStatus::RotatingToGoal, turn, nominal)
             }
+        } else if !self.params.use_collision_detection
+            || !blocked(&nominal, nominal.command, nominal.intended)
+        {
+            (nominal.status, nominal.command, nominal)
+        } else {
+            // The arc towards the carrot collides. Pure pursuit cuts corners by the chord to the
+            // carrot, so pull the carrot in (never below the distance the time horizon checks at
+            // the desired speed) and take the first arc that is free; otherwise stop.
+            let floor_m = (self.params.max_allowed_time_to_collision_up_to_carrot
+                * self.params.desired_linear_vel)
+                .max(self.params.collision_check_resolution);
+            let mut outcome = (
+                TrackStatus::CollisionAhead,
+                self.decelerate(last, dt_s),
+                nominal,
+            );
+            if self.params.shorten_lookahead_on_collision {
+                let mut tried_m = lookahead_m;
+                for fraction in SHORTENED_LOOKAHEAD_FRACTIONS {
+                    let shorter_m = (fraction * lookahead_m).max(floor_m);
+                    if shorter_m >= tried_m {
+                        continue;
+                    }
+                    tried_m = shorter_m;
+                    let step =
+                        self.steer(path, world_from_robot, shorter_m, remaining_m, last, dt_s);
+                    if !blocked(&step, step.command, step.intended) {
+                        outcome = (step.status, step.command, step);
+                        break;
+                    }
+                }
+            }
+            outcome
         };
-        let command = VelocityCommand {
+
+        self.last_command = Some(command);
+        TrackOutput {
+            command,
+            status,
+            carrot_world_m: used.carrot_world_m,
+            steering_point_world_m: used.steering_point_world_m,
+            lookahead_m: used.lookahead_m,
+            curvature_per_m: used.curvature_per_m,
+            progress_m: self.progress_m,
+            remaining_m,
+            distance_to_goal_m,
+            cross_track_error_m: projection.distance_m,
+            xy_goal_reached: xy_reached,
+        }
+    }
+
+    /// Pure pursuit towards the carrot `lookahead_m` ahead of the progress point: a rotation in
+    /// place when the carrot is too far off the heading, else the regulated arc.
+    fn steer(
+        &self,
+        path: &TrackPath,
+        world_from_robot: &Isometry2<f64>,
+        lookahead_m: f64,
+        remaining_m: f64,
+        last: VelocityCommand,
+        dt_s: f64,
+    ) -> Steer {
+        let length_m = path.length_m();
+        let carrot_s_m = self.progress_m + lookahead_m;
+        let carrot_world_m = path.point_at(carrot_s_m);
+        let steering_point_world_m = match path.direction_at(length_m) {
+            Some(direction)
+                if self.params.interpolate_curvature_after_goal && carrot_s_m > length_m =>
+            {
+                path.end() + direction * (carrot_s_m - length_m)
+            }
+            _ => carrot_world_m,
+        };
+        let steering_robot_m = world_from_robot.inverse_transform_point(&steering_point_world_m);
+        let curvature = curvature_per_m(&steering_robot_m);
+        let angle_to_steering_rad = steering_robot_m.y.atan2(steering_robot_m.x);
+        let (status, command, intended) = if self.params.use_rotate_to_heading
+            && angle_to_steering_rad.abs() > self.params.rotate_to_heading_min_angle
+        {
+            let turn = self.rotate(angle_to_steering_rad, last, dt_s);
+            (TrackStatus::RotatingToHeading, turn, in_place(turn))
+        } else {
+            let position = Point2::from(world_from_robot.translation.vector);
+            let approach_scale = approach_velocity_scaling(
+                remaining_m,
+                (path.end() - position).norm(),
+                self.params.approach_velocity_scaling_dist,
+            );
+            let mut linear_mps = regulated_linear_vel_mps(
+                self.params.desired_linear_vel,
+                curvature,
+                self.params.use_regulated_linear_velocity_scaling,
+                self.params.regulated_linear_scaling_min_radius,
+                self.params.regulated_linear_scaling_min_speed,
+                approach_scale,
+                self.params.min_approach_linear_velocity,
+            );
+            // Keep the arc within the robot's top yaw rate by slowing down.
+            if (linear_mps * curvature).abs() > self.limits.max_angular_vel_radps {
+                linear_mps = self.limits.max_angular_vel_radps / curvature.abs();
+            }
+            let command = limit_along_arc(
+                linear_mps,
+                curvature,
+                last,
+                self.limits.max_linear_accel_mps2,
+                self.limits.max_linear_decel_mps2,
+                self.angular_accel_radps2(),
+                dt_s,
+            );
+            let intended = VelocityCommand {
+                linear_mps,
+                angular_radps: linear_mps * curvature,
+            };
+            (TrackStatus::Following, command, intended)
+        };
+        Steer {
+            status,
+            command: self.within_top_speeds(command),
+            intended,
+            carrot_world_m,
+            steering_point_world_m,
+            lookahead_m,
+            curvature_per_m: curvature,
+        }
+    }
+
+    /// `command` clamped to the robot's top speeds.
+    fn within_top_speeds(&self, command: VelocityCommand) -> VelocityCommand {
+        VelocityCommand {
             linear_mps: command.linear_mps.clamp(
                 -self.limits.max_linear_vel_mps,
                 self.limits.max_linear_vel_mps,
@@ -331,46 +433,31 @@ impl Tracker {
                 -self.limits.max_angular_vel_radps,
                 self.limits.max_angular_vel_radps,
             ),
-        };
-
-        // Forward collision check of the commanded arc and, while following, of the arc the
-        // robot is accelerating towards: checking only the acceleration-limited command lets a
-        // robot that has just stopped creep on, since its short first arc misses the obstacle.
-        let (status, command) =
-            if self.params.use_collision_detection && status != TrackStatus::GoalReached {
-                let check = ArcCheck {
-                    max_time_s: self.params.max_allowed_time_to_collision_up_to_carrot,
-                    max_distance_m: (carrot_world_m - position).norm(),
-                    resolution_m: self.params.collision_check_resolution,
-                    circumscribed_radius_m: self.params.circumscribed_radius,
-                };
-                let blocked = first_collision_on_arc(world_from_robot, command, &check, collision)
-                    .is_some()
-                    || (intended != command
-                        && first_collision_on_arc(world_from_robot, intended, &check, collision)
-                            .is_some());
-                if blocked {
-                    (TrackStatus::CollisionAhead, self.decelerate(last, dt_s))
-                } else {
-                    (status, command)
-                }
-            } else {
-                (status, command)
-            };
-
-        self.last_command = Some(command);
-        TrackOutput {
-            command,
-            status,
-            carrot_world_m,
-            steering_point_world_m,
-            lookahead_m,
-            curvature_per_m: curvature,
-            progress_m: self.progress_m,
-            remaining_m,
-            distance_to_goal_m,
-            cross_track_error_m: projection.distance_m,
-            xy_goal_reached: xy_reached,
         }
     }
+}
+
+/// The rotation in place a braking rotation command ends in.
+fn in_place(turn: VelocityCommand) -> VelocityCommand {
+    VelocityCommand {
+        linear_mps: 0.0,
+        angular_radps: turn.angular_radps,
+    }
+}
+
+/// Fractions of the lookahead tried, in order, when the arc towards the carrot collides
+/// (`shorten_lookahead_on_collision`).
+pub const SHORTENED_LOOKAHEAD_FRACTIONS: [f64; 3] = [0.75, 0.5, 0.25];
+
+/// One candidate of the tick: the carrot for one lookahead and what the tracker would command.
+#[derive(Debug, Clone, Copy)]
+struct Steer {
+    status: TrackStatus,
+    command: VelocityCommand,
+    /// The command without acceleration limits.
+    intended: VelocityCommand,
+    carrot_world_m: Point2<f64>,
+    steering_point_world_m: Point2<f64>,
+    lookahead_m: f64,
+    curvature_per_m: f64,
 }

@@ -388,3 +388,42 @@ fn progress_follows_a_loop_instead_of_skipping_it() {
     let error_m = (run.final_position - Point2::new(1.0, -2.0)).norm();
     assert!(error_m < 0.25, "ends {error_m} m from the goal");
 }
+
+/// The same corner against a checker inflated to 0.15 m, less than the path's 0.205 m clearance
+/// but more than it leaves for Nav2's 0.6 m chord: pulling the carrot in when the arc collides
+/// gets the robot round; without it the robot stops (safely) at the corner.
+#[test]
+fn corner_with_an_inflated_checker_is_turned_by_pulling_the_carrot_in() {
+    let gap_m = ROBOT_RADIUS_M + 0.1;
+    let world = DiscWorld {
+        rects: vec![Rect::new(0.8, gap_m, 2.0 - gap_m, 1.2)],
+        radius_m: 0.15,
+    };
+    for shorten in [true, false] {
+        let mut params = burger_params();
+        params.shorten_lookahead_on_collision = shorten;
+        let mut robot = Robot::at(0.0, 0.0, 0.0);
+        let run = drive(
+            params,
+            &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0)],
+            None,
+            &mut robot,
+            &world,
+            60.0,
+        );
+        println!(
+            "inflated corner, shorten {shorten}: min clearance {:.4} m, reached {}",
+            run.min_clearance_m,
+            run.any(TrackStatus::GoalReached)
+        );
+        assert!(run.min_clearance_m > 0.0, "contact (shorten: {shorten})");
+        if shorten {
+            reached_once_and_stays(&run);
+        } else {
+            assert_eq!(
+                run.ticks.last().unwrap().status,
+                TrackStatus::CollisionAhead
+            );
+        }
+    }
+}

@@ -114,7 +114,7 @@ fn set_by_nav2_name() {
             assert_ne!(on, off, "setting {name} changed nothing");
         }
     }
-    assert_eq!(TrackerParams::names().len(), 25);
+    assert_eq!(TrackerParams::names().len(), 26);
 }
 
 #[test]

@@ -212,6 +212,10 @@ fn arc_check_stops_at_the_time_and_the_carrot_distance() {
     assert!(first_collision_on_arc(&start, ahead, &check(1.0, 10.0), &wall).is_none());
     // A carrot 0.3 m away ends the check before x = 0.4.
     assert!(first_collision_on_arc(&start, ahead, &check(3.0, 0.3), &wall).is_none());
+    // A horizon shorter than one step (0.1 s < 0.25 s) is checked at its end, x = 0.02.
+    let near_wall = |pose: &Isometry2<f64>| pose.translation.vector.x >= 0.015;
+    let hit = first_collision_on_arc(&start, ahead, &check(0.1, 10.0), &near_wall).unwrap();
+    assert!(close(hit.time_s, 0.1), "{hit:?}");
     // The current pose counts.
     let inside = Isometry2::new(Vector2::new(0.45, 0.0), 0.0);
     let hit = first_collision_on_arc(&inside, ahead, &check(1.0, 1.0), &wall).unwrap();
