@@ -113,6 +113,21 @@ impl Tracker {
         &self.limits
     }
 
+    /// The goal of the path being followed, if any.
+    pub fn goal(&self) -> Option<&Goal> {
+        self.path.as_ref().map(|(_, goal)| goal)
+    }
+
+    /// Arc length of the robot's progress along the path, m.
+    pub fn progress_m(&self) -> f64 {
+        self.progress_m
+    }
+
+    /// Whether the goal has been reached (it stays reached until the next `set_path`).
+    pub fn is_goal_reached(&self) -> bool {
+        self.goal_reached
+    }
+
     /// The path being followed, if any.
     pub fn path(&self) -> Option<&TrackPath> {
         self.path.as_ref().map(|(path, _)| path)

@@ -427,3 +427,54 @@ fn corner_with_an_inflated_checker_is_turned_by_pulling_the_carrot_in() {
         }
     }
 }
+
+/// A grid planner's path: cell centres 0.05 m apart, 4-connected steps in a staircase between
+/// straight runs. The lookahead smooths the stairs: the robot does not stop to turn on them.
+#[test]
+fn follows_a_dense_staircase_grid_path() {
+    let cell_m = 0.05;
+    let mut points = Vec::new();
+    let (mut i, mut j) = (0i32, 0i32);
+    points.push((0.0, 0.0));
+    let mut step = |di: i32, dj: i32, points: &mut Vec<(f64, f64)>| {
+        i += di;
+        j += dj;
+        points.push((f64::from(i) * cell_m, f64::from(j) * cell_m));
+    };
+    for _ in 0..20 {
+        step(1, 0, &mut points);
+    }
+    for _ in 0..20 {
+        step(1, 0, &mut points);
+        step(0, 1, &mut points);
+    }
+    for _ in 0..20 {
+        step(0, 1, &mut points);
+    }
+    let goal = *points.last().unwrap();
+    let length_m = (points.len() - 1) as f64 * cell_m;
+    let mut robot = Robot::at(0.0, 0.0, 0.0);
+    let run = drive(
+        burger_params(),
+        &points,
+        None,
+        &mut robot,
+        &free_space(),
+        60.0,
+    );
+    let first = reached_once_and_stays(&run);
+    let rotations = run
+        .ticks
+        .iter()
+        .filter(|t| t.status == TrackStatus::RotatingToHeading)
+        .count();
+    println!(
+        "staircase {length_m:.2} m: reached at {:.2} s, {rotations} ticks rotating in place",
+        run.ticks[first].time_s
+    );
+    assert_eq!(rotations, 0, "stops to turn on the stairs");
+    // At most twice the time at top speed over the stepped length.
+    assert!(run.ticks[first].time_s < 2.0 * length_m / 0.197);
+    let error_m = (run.final_position - Point2::new(goal.0, goal.1)).norm();
+    assert!(error_m < 0.25, "ends {error_m} m from the goal");
+}
