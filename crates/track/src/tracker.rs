@@ -135,7 +135,20 @@ impl Tracker {
 
     /// Follow `path` to `goal`: progress restarts at the path's start and the goal checker is
     /// reset. The last command is kept, since the robot is still moving with it.
+    ///
+    /// The carrot runs to the path's end and the goal checker measures the distance to the
+    /// goal's position, so a goal off the path's end (a planner's last cell centre, say) is
+    /// appended to the path as its last point; a goal with a non-finite position is never
+    /// reached.
     pub fn set_path(&mut self, path: TrackPath, goal: Goal) {
+        let to_goal_m = (goal.position_world_m - path.end()).norm();
+        let path = if to_goal_m > GOAL_ON_PATH_END_M {
+            let mut points = path.points().to_vec();
+            points.push(goal.position_world_m);
+            TrackPath::new(points).unwrap_or(path)
+        } else {
+            path
+        };
         self.path = Some((path, goal));
         self.progress_m = 0.0;
         self.xy_latched = false;
@@ -451,6 +464,9 @@ impl Tracker {
         }
     }
 }
+
+/// Distance from the path's end beyond which [`Tracker::set_path`] appends the goal to the path, m.
+pub const GOAL_ON_PATH_END_M: f64 = 1e-6;
 
 /// The rotation in place a braking rotation command ends in.
 fn in_place(turn: VelocityCommand) -> VelocityCommand {

@@ -256,3 +256,30 @@ fn interpolation_after_the_goal_steers_beyond_the_path_end() {
     // In the robot frame (0.6, −0.1): κ = −0.2/0.37.
     assert!((out.curvature_per_m + 0.2 / 0.37).abs() < 1e-12);
 }
+
+#[test]
+fn a_goal_off_the_path_end_is_appended_to_the_path() {
+    let mut tracker = Tracker::new(TrackerParams::for_robot(&burger()), burger()).unwrap();
+    let path = TrackPath::new(vec![p(0.0, 0.0), p(1.0, 0.0)]).unwrap();
+    let goal = Goal {
+        position_world_m: p(1.0, 0.3),
+        yaw_rad: None,
+    };
+    tracker.set_path(path.clone(), goal);
+    assert_eq!(tracker.path().unwrap().end(), p(1.0, 0.3));
+    assert!((tracker.path().unwrap().length_m() - 1.3).abs() < 1e-12);
+    // On the end: unchanged.
+    let goal = Goal {
+        position_world_m: p(1.0, 0.0),
+        yaw_rad: None,
+    };
+    tracker.set_path(path.clone(), goal);
+    assert_eq!(tracker.path().unwrap(), &path);
+    // Not finite: the path stays as it is.
+    let goal = Goal {
+        position_world_m: p(f64::NAN, 0.0),
+        yaw_rad: None,
+    };
+    tracker.set_path(path.clone(), goal);
+    assert_eq!(tracker.path().unwrap(), &path);
+}
