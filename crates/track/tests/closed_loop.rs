@@ -283,31 +283,34 @@ fn passes_a_0p8m_doorway_without_a_false_collision_stop() {
 /// The path leaves backwards: the robot turns round in place first, then drives to the goal.
 #[test]
 fn path_behind_the_robot_turns_round_and_reaches_the_goal() {
-    let mut robot = Robot::at(0.0, 0.0, 0.0);
-    let run = drive(
-        burger_params(),
-        &[(0.0, 0.0), (-2.0, 0.0)],
-        Some(PI),
-        &mut robot,
-        &free_space(),
-        40.0,
-    );
-    assert_eq!(run.ticks[0].status, TrackStatus::RotatingToHeading);
-    let following = run.first(TrackStatus::Following).expect("never drives");
-    // It starts driving only once the carrot is within rotate_to_heading_min_angle ahead.
-    let heading_error = angle_diff_rad(PI, run.ticks[following].yaw_rad);
-    assert!(
-        heading_error.abs() <= 0.785 + 1e-9,
-        "drives off {heading_error} rad from the path"
-    );
-    assert!(
-        run.ticks[..following]
-            .iter()
-            .all(|t| t.command.linear_mps == 0.0)
-    );
-    reached_once_and_stays(&run);
-    let error_m = (run.final_position - Point2::new(-2.0, 0.0)).norm();
-    assert!(error_m < 0.25, "ends {error_m} m from the goal");
+    for late in [false, true] {
+        let mut robot = Robot::at(0.0, 0.0, 0.0);
+        robot.one_tick_late = late;
+        let run = drive(
+            burger_params(),
+            &[(0.0, 0.0), (-2.0, 0.0)],
+            Some(PI),
+            &mut robot,
+            &free_space(),
+            40.0,
+        );
+        assert_eq!(run.ticks[0].status, TrackStatus::RotatingToHeading);
+        let following = run.first(TrackStatus::Following).expect("never drives");
+        // It starts driving only once the carrot is within rotate_to_heading_min_angle ahead.
+        let heading_error = angle_diff_rad(PI, run.ticks[following].yaw_rad);
+        assert!(
+            heading_error.abs() <= 0.785 + 1e-9,
+            "drives off {heading_error} rad from the path"
+        );
+        assert!(
+            run.ticks[..following]
+                .iter()
+                .all(|t| t.command.linear_mps == 0.0)
+        );
+        reached_once_and_stays(&run);
+        let error_m = (run.final_position - Point2::new(-2.0, 0.0)).norm();
+        assert!(error_m < 0.25, "ends {error_m} m from the goal");
+    }
 }
 
 /// An obstacle on the path: `CollisionAhead`, and the robot stops before contact and stays.
