@@ -20,4 +20,6 @@ pub use nalgebra::{Isometry2, Point2};
 pub use params::{RobotLimits, TrackerParams};
 pub use path::TrackPath;
 pub use regulate::VelocityCommand;
-pub use tracker::{Goal, TrackOutput, TrackStatus, Tracker};
+pub use tracker::{
+    GOAL_ON_PATH_END_M, Goal, SHORTENED_LOOKAHEAD_FRACTIONS, TrackOutput, TrackStatus, Tracker,
+};
