@@ -283,31 +283,34 @@ fn passes_a_0p8m_doorway_without_a_false_collision_stop() {
 /// The path leaves backwards: the robot turns round in place first, then drives to the goal.
 #[test]
 fn path_behind_the_robot_turns_round_and_reaches_the_goal() {
-    let mut robot = Robot::at(0.0, 0.0, 0.0);
-    let run = drive(
-        burger_params(),
-        &[(0.0, 0.0), (-2.0, 0.0)],
-        Some(PI),
-        &mut robot,
-        &free_space(),
-        40.0,
-    );
-    assert_eq!(run.ticks[0].status, TrackStatus::RotatingToHeading);
-    let following = run.first(TrackStatus::Following).expect("never drives");
-    // It starts driving only once the carrot is within rotate_to_heading_min_angle ahead.
-    let heading_error = angle_diff_rad(PI, run.ticks[following].yaw_rad);
-    assert!(
-        heading_error.abs() <= 0.785 + 1e-9,
-        "drives off {heading_error} rad from the path"
-    );
-    assert!(
-        run.ticks[..following]
-            .iter()
-            .all(|t| t.command.linear_mps == 0.0)
-    );
-    reached_once_and_stays(&run);
-    let error_m = (run.final_position - Point2::new(-2.0, 0.0)).norm();
-    assert!(error_m < 0.25, "ends {error_m} m from the goal");
+    for late in [false, true] {
+        let mut robot = Robot::at(0.0, 0.0, 0.0);
+        robot.one_tick_late = late;
+        let run = drive(
+            burger_params(),
+            &[(0.0, 0.0), (-2.0, 0.0)],
+            Some(PI),
+            &mut robot,
+            &free_space(),
+            40.0,
+        );
+        assert_eq!(run.ticks[0].status, TrackStatus::RotatingToHeading);
+        let following = run.first(TrackStatus::Following).expect("never drives");
+        // It starts driving only once the carrot is within rotate_to_heading_min_angle ahead.
+        let heading_error = angle_diff_rad(PI, run.ticks[following].yaw_rad);
+        assert!(
+            heading_error.abs() <= 0.785 + 1e-9,
+            "drives off {heading_error} rad from the path"
+        );
+        assert!(
+            run.ticks[..following]
+                .iter()
+                .all(|t| t.command.linear_mps == 0.0)
+        );
+        reached_once_and_stays(&run);
+        let error_m = (run.final_position - Point2::new(-2.0, 0.0)).norm();
+        assert!(error_m < 0.25, "ends {error_m} m from the goal");
+    }
 }
 
 /// An obstacle on the path: `CollisionAhead`, and the robot stops before contact and stays.
@@ -386,5 +389,95 @@ fn progress_follows_a_loop_instead_of_skipping_it() {
     );
     reached_once_and_stays(&run);
     let error_m = (run.final_position - Point2::new(1.0, -2.0)).norm();
+    assert!(error_m < 0.25, "ends {error_m} m from the goal");
+}
+
+/// The same corner against a checker inflated to 0.15 m, less than the path's 0.205 m clearance
+/// but more than it leaves for Nav2's 0.6 m chord: pulling the carrot in when the arc collides
+/// gets the robot round; without it the robot stops (safely) at the corner.
+#[test]
+fn corner_with_an_inflated_checker_is_turned_by_pulling_the_carrot_in() {
+    let gap_m = ROBOT_RADIUS_M + 0.1;
+    let world = DiscWorld {
+        rects: vec![Rect::new(0.8, gap_m, 2.0 - gap_m, 1.2)],
+        radius_m: 0.15,
+    };
+    for shorten in [true, false] {
+        let mut params = burger_params();
+        params.shorten_lookahead_on_collision = shorten;
+        let mut robot = Robot::at(0.0, 0.0, 0.0);
+        let run = drive(
+            params,
+            &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0)],
+            None,
+            &mut robot,
+            &world,
+            60.0,
+        );
+        println!(
+            "inflated corner, shorten {shorten}: min clearance {:.4} m, reached {}",
+            run.min_clearance_m,
+            run.any(TrackStatus::GoalReached)
+        );
+        assert!(run.min_clearance_m > 0.0, "contact (shorten: {shorten})");
+        if shorten {
+            reached_once_and_stays(&run);
+        } else {
+            assert_eq!(
+                run.ticks.last().unwrap().status,
+                TrackStatus::CollisionAhead
+            );
+        }
+    }
+}
+
+/// A grid planner's path: cell centres 0.05 m apart, 4-connected steps in a staircase between
+/// straight runs. The lookahead smooths the stairs: the robot does not stop to turn on them.
+#[test]
+fn follows_a_dense_staircase_grid_path() {
+    let cell_m = 0.05;
+    let mut points = Vec::new();
+    let (mut i, mut j) = (0i32, 0i32);
+    points.push((0.0, 0.0));
+    let mut step = |di: i32, dj: i32, points: &mut Vec<(f64, f64)>| {
+        i += di;
+        j += dj;
+        points.push((f64::from(i) * cell_m, f64::from(j) * cell_m));
+    };
+    for _ in 0..20 {
+        step(1, 0, &mut points);
+    }
+    for _ in 0..20 {
+        step(1, 0, &mut points);
+        step(0, 1, &mut points);
+    }
+    for _ in 0..20 {
+        step(0, 1, &mut points);
+    }
+    let goal = *points.last().unwrap();
+    let length_m = (points.len() - 1) as f64 * cell_m;
+    let mut robot = Robot::at(0.0, 0.0, 0.0);
+    let run = drive(
+        burger_params(),
+        &points,
+        None,
+        &mut robot,
+        &free_space(),
+        60.0,
+    );
+    let first = reached_once_and_stays(&run);
+    let rotations = run
+        .ticks
+        .iter()
+        .filter(|t| t.status == TrackStatus::RotatingToHeading)
+        .count();
+    println!(
+        "staircase {length_m:.2} m: reached at {:.2} s, {rotations} ticks rotating in place",
+        run.ticks[first].time_s
+    );
+    assert_eq!(rotations, 0, "stops to turn on the stairs");
+    // At most twice the time at top speed over the stepped length.
+    assert!(run.ticks[first].time_s < 2.0 * length_m / 0.197);
+    let error_m = (run.final_position - Point2::new(goal.0, goal.1)).norm();
     assert!(error_m < 0.25, "ends {error_m} m from the goal");
 }
