@@ -78,6 +78,7 @@ impl std::str::FromStr for PostProcess {
 /// "Simple Smoother": `w_data` 0.2, `w_smooth` 0.3, `tolerance` 1e-10, `max_its` 1000,
 /// `do_refinement` true with `refinement_num` 2) and a densify step of one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SmoothParams {
     /// Weight pulling each point back to the input (`w_data`), default 0.2.
     pub w_data: f64,
@@ -379,7 +380,8 @@ fn grid_from_world(grid: &OccupancyGrid, p_world_m: [f64; 2]) -> [f64; 2] {
 /// Whether the robot centre may move along the world segment from `a_world_m` to `b_world_m`
 /// on `grid`: true when every cell whose closed square the segment meets is free, the squares
 /// grown by 1e-9 cell against rounding (the `NoCornerCutting` reading of line of sight for any
-/// two points; outside the grid counts as blocked). A segment through an exact cell corner needs
+/// two points; outside the grid counts as blocked, so a segment touching the grid's border is
+/// not free). A segment through an exact cell corner needs
 /// all four cells there free; one running along a cell edge needs the cells on both sides free.
 /// Between two cell centres it agrees with [`line_of_sight`] under `NoCornerCutting`.
 /// Non-finite points are not free. Cost: one look-up per cell met.
@@ -392,6 +394,13 @@ pub fn segment_is_free(grid: &OccupancyGrid, a_world_m: [f64; 2], b_world_m: [f6
     let e = SEGMENT_MARGIN_CELLS;
     let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
     let (x_lo, x_hi) = (p[0].min(q[0]), p[0].max(q[0]));
+    let (y_lo, y_hi) = (p[1].min(q[1]), p[1].max(q[1]));
+    // A segment that meets a square outside the grid is blocked; so only segments within the
+    // grid are traversed, and the loops below stay bounded by the grid's size.
+    let (width, height) = (grid.width() as f64, grid.height() as f64);
+    if x_lo - e <= 0.0 || y_lo - e <= 0.0 || x_hi + e >= width || y_hi + e >= height {
+        return false;
+    }
     // Columns c whose grown range [c − e, c + 1 + e] meets [x_lo, x_hi].
     let first_col = (x_lo - e).ceil() as i64 - 1;
     let last_col = (x_hi + e).floor() as i64;
@@ -426,9 +435,10 @@ fn distance_m(a: [f64; 2], b: [f64; 2]) -> f64 {
     (b[0] - a[0]).hypot(b[1] - a[1])
 }
 
-/// The polyline with every segment split into equal pieces of at most `step_m`; repeated
+/// The polyline with every segment split into equal pieces of at most `step_m` (but into no
+/// more than `max_pieces`, and a segment of infinite or NaN length not at all); repeated
 /// points are dropped, every input vertex is kept exactly.
-fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
+fn densify(points: &[[f64; 2]], step_m: f64, max_pieces: usize) -> Vec<[f64; 2]> {
     let mut out: Vec<[f64; 2]> = points.first().copied().into_iter().collect();
     for &b in points.iter().skip(1) {
         let Some(&a) = out.last() else { break };
@@ -436,7 +446,11 @@ fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
         if length_m == 0.0 {
             continue;
         }
-        let pieces = (length_m / step_m).ceil().max(1.0) as usize;
+        let pieces = if length_m.is_finite() {
+            ((length_m / step_m).ceil() as usize).clamp(1, max_pieces.max(1))
+        } else {
+            1
+        };
         out.extend((1..pieces).map(|k| lerp(a, b, k as f64 / pieces as f64)));
         out.push(b);
     }
@@ -447,7 +461,8 @@ fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
 /// keeping it collision-free.
 ///
 /// 1. The polyline is densified to segments of at most `densify_step_cells` cells, so that a
-///    corner is rounded over several points (repeated points are dropped).
+///    corner is rounded over several points (repeated points are dropped; a segment is split
+///    into no more pieces than the grid's diagonal needs).
 /// 2. A pass sweeps the interior points in order (Gauss–Seidel, as Nav2): with `x` the pass's
 ///    data and `y` the current points,
 ///    `y_i ← y_i + w_data (x_i − y_i) + w_smooth (y_{i+1} + y_{i−1} − 2 y_i)`,
@@ -474,9 +489,14 @@ pub fn smooth(
     if params.validate().is_err() {
         return points_world_m.to_vec();
     }
+    // A segment longer than the grid's diagonal cannot lie inside the grid (and so will not
+    // be smoothed): splitting it finer than that is wasted.
+    let diagonal_cells = (grid.width() as f64).hypot(grid.height() as f64);
+    let max_pieces = (diagonal_cells / params.densify_step_cells).ceil() as usize + 1;
     let mut y = densify(
         points_world_m,
         params.densify_step_cells * grid.resolution_m(),
+        max_pieces,
     );
     if y.len() < 3 {
         return y;
@@ -679,13 +699,17 @@ mod tests {
 
     #[test]
     fn densify_splits_into_equal_pieces_and_keeps_vertices() {
-        let d = densify(&[[0.0, 0.0], [0.0, 0.0], [2.5, 0.0], [2.5, 1.0]], 1.0);
+        let d = densify(&[[0.0, 0.0], [0.0, 0.0], [2.5, 0.0], [2.5, 1.0]], 1.0, 100);
         // 2.5 m in ceil(2.5) = 3 pieces of 5/6 m, then 1 m in one piece.
         assert_eq!(d.len(), 5);
         assert_eq!(d[0], [0.0, 0.0]);
         assert!((d[1][0] - 2.5 / 3.0).abs() < 1e-12);
         assert_eq!(d[3], [2.5, 0.0]);
         assert_eq!(d[4], [2.5, 1.0]);
+        // Capped pieces and an infinite segment.
+        assert_eq!(densify(&[[0.0, 0.0], [10.0, 0.0]], 1.0, 4).len(), 5);
+        let far = densify(&[[0.0, 0.0], [f64::INFINITY, 0.0]], 1.0, 4);
+        assert_eq!(far, vec![[0.0, 0.0], [f64::INFINITY, 0.0]]);
     }
 
     #[test]

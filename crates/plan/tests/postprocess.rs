@@ -157,6 +157,28 @@ fn corner_rule_decides_a_diagonal_between_blocked_corners() {
     }
 }
 
+#[test]
+fn world_segments_touching_a_blocked_square_are_not_free() {
+    // Centre cell (1, 1) blocked: its closed square is [1, 2] x [1, 2].
+    let g = ascii(&["...", ".#.", "..."]);
+    assert!(segment_is_free(&g, [0.5, 0.5], [2.5, 0.5]));
+    assert!(segment_is_free(&g, [0.5, 0.9], [2.5, 0.9]));
+    // Along the edge y = 1 of the blocked square, and ending on its corner.
+    assert!(!segment_is_free(&g, [0.5, 1.0], [2.5, 1.0]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [1.0, 1.0]));
+    assert!(segment_is_free(&g, [0.5, 0.5], [0.99, 0.99]));
+    // Through the blocked square.
+    assert!(!segment_is_free(&g, [0.5, 0.5], [2.5, 2.5]));
+    // On the grid's border, outside it, far outside, not a number.
+    assert!(!segment_is_free(&g, [0.0, 0.5], [0.5, 0.5]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [-0.5, 0.5]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [-1e300, 1e300]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [f64::NAN, 0.5]));
+    // A point is a segment too.
+    assert!(segment_is_free(&g, [2.5, 2.5], [2.5, 2.5]));
+    assert!(!segment_is_free(&g, [1.5, 1.5], [1.5, 1.5]));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -369,6 +391,38 @@ fn smoothing_stays_clear_of_the_obstacle_inside_a_bend() {
     assert!(samples_free(&g, &out));
     // Something was smoothed: the polyline is no longer the densified input.
     assert!(max_abs_heading_change_rad(&out) < FRAC_PI_2);
+}
+
+#[test]
+fn smoothing_degenerate_input_returns_promptly() {
+    let g = OccupancyGrid::new(4, 4, 1.0).unwrap();
+    let p = SmoothParams::default();
+    assert!(smooth(&[], &g, &p).is_empty());
+    assert_eq!(smooth(&[[0.5, 0.5]], &g, &p), vec![[0.5, 0.5]]);
+    // A segment to infinity is not split; a huge one into no more pieces than the grid's
+    // diagonal (sqrt(32) = 5.66 cells) needs: at most 7.
+    let far = smooth(&[[0.5, 0.5], [f64::INFINITY, 0.5]], &g, &p);
+    assert_eq!(far, vec![[0.5, 0.5], [f64::INFINITY, 0.5]]);
+    let huge = smooth(&[[0.5, 0.5], [1e12, 0.5]], &g, &p);
+    assert!(huge.len() <= 8);
+    assert_eq!(huge.last(), Some(&[1e12, 0.5]));
+    // Invalid parameters: the input as it is.
+    let bad = SmoothParams { w_data: -1.0, ..p };
+    let l = [[0.5, 0.5], [2.5, 0.5], [2.5, 2.5]];
+    assert_eq!(smooth(&l, &g, &bad), l.to_vec());
+}
+
+#[test]
+fn smooth_params_deserialize_with_defaults() {
+    let p: SmoothParams = serde_json::from_str(r#"{"w_smooth": 0.25}"#).unwrap();
+    assert_eq!(
+        p,
+        SmoothParams {
+            w_smooth: 0.25,
+            ..SmoothParams::default()
+        }
+    );
+    assert!(serde_json::from_str::<SmoothParams>(r#"{"w_smoth": 0.25}"#).is_err());
 }
 
 #[test]
