@@ -13,8 +13,10 @@
 //!
 //! Every figure is reported before and after by [`polyline_quality`] (length, turns, total
 //! heading change, minimum clearance from the raw grid's distance field). The paper (Li, Wei &
-//! Wu 2025) plans on the grid only and names smoothing as future work; nothing here changes a
-//! planner's result.
+//! Wu 2025) plans on the grid only and names curve optimisation with cubic B-splines as future
+//! work (Sec. 6.2). We take Nav2's simple smoother instead: it moves points of the polyline one
+//! at a time, so each move can be checked against the grid and refused, while a spline leaves
+//! its control polygon between the checked points. Nothing here changes a planner's result.
 //!
 //! Frames: world points are `[x, y]` in metres; the *grid frame* used inside is continuous cell
 //! units, cell `(i, j)` being the square `[i, i + 1] × [j, j + 1]` (its centre at `i + ½, j + ½`).
@@ -180,11 +182,11 @@ pub const STRAIGHT_TOLERANCE_RAD: f64 = 1e-3;
 /// Length, turns and minimum clearance of a world polyline ([`polyline_quality`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PathQuality {
-    /// Sum of the segment lengths, m.
+    /// Sum of the segment lengths, m (Eq. 18–19 for any polyline).
     pub length_m: f64,
-    /// Turns by the rule of [`polyline_quality`].
+    /// Turns by the rule of [`polyline_quality`] (`N_turn` of Eq. 24).
     pub turns: usize,
-    /// `Σ |Δφ|` over the vertices, rad (as Eq. 24's heading term).
+    /// `Σ |Δφ|` over the vertices, rad (Eq. 24's heading term).
     pub total_heading_change_rad: f64,
     /// The smallest clearance along the whole polyline, m (see [`polyline_quality`]);
     /// `f64::INFINITY` (JSON `null`) on a map without obstacles or for no points.
