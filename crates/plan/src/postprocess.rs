@@ -174,10 +174,14 @@ impl SmoothParams {
 /// [`crate::metrics::count_turns`] does; a smoothed bend counts once it turns by more than it.
 pub const DEFAULT_TURN_THRESHOLD_RAD: f64 = PI / 8.0;
 
-/// A heading change of at most this, rad, counts as going straight in [`polyline_quality`]
-/// (rounding noise and the smoother's decaying tails along straight stretches; 1e-3 rad is
-/// 0.06°). It ends a run of small changes.
-pub const STRAIGHT_TOLERANCE_RAD: f64 = 1e-3;
+/// A vertex turning by at most this per cell of polyline around it (1°, rad per cell: a local
+/// turning radius of more than 57 cells) counts as going straight in [`polyline_quality`], and
+/// ends a run of small changes. It separates two bends that the smoother joined by a stretch
+/// of slowly decaying tiny changes (a few tenths of a degree per cell on our maps), and ignores
+/// rounding noise; a grid path's smallest change, 45° over at most √2 cells on either side, is
+/// far above it. Per cell rather than per vertex, so that densifying a polyline more finely
+/// does not turn a bend into a straight line.
+pub const STRAIGHT_RAD_PER_CELL: f64 = PI / 180.0;
 
 /// Length, turns and minimum clearance of a world polyline ([`polyline_quality`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -542,7 +546,8 @@ fn smooth_pass(data: &[[f64; 2]], y: &mut [[f64; 2]], grid: &OccupancyGrid, para
 /// - Headings are those of the segments, skipping repeated points; `Δφ` at a vertex is the
 ///   change between the segments before and after it, wrapped to (−π, π];
 ///   `total_heading_change_rad` is `Σ |Δφ|`.
-/// - Turns: a change of at most [`STRAIGHT_TOLERANCE_RAD`] is straight. The other vertices form
+/// - Turns: a vertex whose change is at most [`STRAIGHT_RAD_PER_CELL`] times the mean length
+///   (in cells) of its two segments goes straight. The other vertices form
 ///   runs of consecutive changes of one sign (a bend); a straight vertex or a change of sign
 ///   ends a run. A run counts as many turns as it has changes above `turn_threshold_rad`, and
 ///   as one turn when it has none but its changes add up to more than the threshold (a bend
@@ -569,16 +574,29 @@ pub fn polyline_quality(
         .windows(2)
         .map(|w| distance_m(w[0], w[1]))
         .sum();
-    let headings: Vec<f64> = points_world_m
+    // (heading, length in cells) of each segment of non-zero length.
+    let segments: Vec<(f64, f64)> = points_world_m
         .windows(2)
         .filter(|w| w[0] != w[1])
-        .map(|w| (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]))
+        .map(|w| {
+            (
+                (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]),
+                distance_m(w[0], w[1]) / grid.resolution_m(),
+            )
+        })
         .collect();
-    let changes: Vec<f64> = headings
+    // (Δφ, the largest change that is still straight there) at each vertex between two.
+    let changes: Vec<(f64, f64)> = segments
         .windows(2)
-        .map(|h| wrap_angle_rad(h[1] - h[0]))
+        .map(|s| {
+            let around_cells = 0.5 * (s[0].1 + s[1].1);
+            (
+                wrap_angle_rad(s[1].0 - s[0].0),
+                STRAIGHT_RAD_PER_CELL * around_cells,
+            )
+        })
         .collect();
-    let total_heading_change_rad = changes.iter().map(|c| c.abs()).sum();
+    let total_heading_change_rad = changes.iter().map(|c| c.0.abs()).sum();
     let lattice: Vec<[f64; 2]> = points_world_m
         .iter()
         .map(|&p| {
@@ -602,16 +620,16 @@ pub fn polyline_quality(
     }
 }
 
-/// The turn rule of [`polyline_quality`] over the heading changes, rad.
-fn count_bends(changes_rad: &[f64], threshold_rad: f64) -> usize {
+/// The turn rule of [`polyline_quality`] over `(Δφ, straight limit)` pairs, rad.
+fn count_bends(changes_rad: &[(f64, f64)], threshold_rad: f64) -> usize {
     let (mut turns, mut run_sign, mut run_sum_rad, mut run_big) = (0, 0.0, 0.0, 0);
     let mut close = |run_sum_rad: &mut f64, run_big: &mut usize| {
         turns += (*run_big).max(usize::from(*run_sum_rad > threshold_rad));
         *run_sum_rad = 0.0;
         *run_big = 0;
     };
-    for &c in changes_rad {
-        let sign = if c.abs() <= STRAIGHT_TOLERANCE_RAD {
+    for &(c, straight_rad) in changes_rad {
+        let sign = if c.abs() <= straight_rad {
             0.0
         } else {
             c.signum()
@@ -717,14 +735,18 @@ mod tests {
     #[test]
     fn bends_merge_small_changes_and_count_big_ones_each() {
         let t = PI / 8.0;
+        let bends = |changes: &[f64]| {
+            let pairs: Vec<(f64, f64)> = changes.iter().map(|&c| (c, 0.01)).collect();
+            count_bends(&pairs, t)
+        };
         // Four small left changes of 0.15 rad (sum 0.6 > π/8): one bend.
-        assert_eq!(count_bends(&[0.15, 0.15, 0.15, 0.15], t), 1);
+        assert_eq!(bends(&[0.15, 0.15, 0.15, 0.15]), 1);
         // Small changes of both signs below the threshold: no turn.
-        assert_eq!(count_bends(&[0.2, -0.2, 0.2, -0.2], t), 0);
+        assert_eq!(bends(&[0.2, -0.2, 0.2, -0.2]), 0);
         // Two 45° changes in a row (a grid path E -> NE -> N): two turns.
-        assert_eq!(count_bends(&[PI / 4.0, PI / 4.0], t), 2);
-        // Two bends of one sign separated by a straight vertex: two turns.
-        assert_eq!(count_bends(&[0.3, 0.3, 0.0, 0.3, 0.3], t), 2);
-        assert_eq!(count_bends(&[0.3, 0.3], f64::NAN), 0);
+        assert_eq!(bends(&[PI / 4.0, PI / 4.0]), 2);
+        // Two bends of one sign separated by a straight vertex (below the 0.01 limit): two.
+        assert_eq!(bends(&[0.3, 0.3, 0.005, 0.3, 0.3]), 2);
+        assert_eq!(count_bends(&[(0.3, 0.0), (0.3, 0.0)], f64::NAN), 0);
     }
 }

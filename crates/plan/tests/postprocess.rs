@@ -574,6 +574,25 @@ fn turns_of_grid_paths_and_of_smooth_curves() {
         bend.total_heading_change_rad,
         FRAC_PI_2 * 19.0 / 20.0
     ));
+    // Two left bends of 3 × 0.15 rad (each 0.45 > π/8) joined by a 10-cell stretch turning
+    // 0.005 rad (0.29°) per cell, straight by the 1° per cell rule: two turns, not one.
+    let mut heading = 0.0f64;
+    let mut joined = vec![[0.0, 0.0]];
+    let turns_rad = [[0.15; 3].as_slice(), &[0.005; 10], &[0.15; 3]].concat();
+    for dphi in std::iter::once(0.0)
+        .chain(turns_rad.iter().copied())
+        .chain([0.0])
+    {
+        heading += dphi;
+        let p = *joined.last().unwrap();
+        joined.push([p[0] + heading.cos(), p[1] + heading.sin()]);
+    }
+    let two = q(&joined);
+    assert_eq!(two.turns, 2);
+    assert!(close(
+        two.total_heading_change_rad,
+        6.0 * 0.15 + 10.0 * 0.005
+    ));
     // A small jog: +0.2 rad then −0.2 rad, each below π/8 and of opposite signs: no turn.
     let (s, co) = 0.2f64.sin_cos();
     let jog = q(&[[0.0, 0.0], [1.0, 0.0], [1.0 + co, s], [2.0 + co, s]]);
