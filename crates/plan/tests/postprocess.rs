@@ -394,6 +394,37 @@ fn smoothing_stays_clear_of_the_obstacle_inside_a_bend() {
 }
 
 #[test]
+fn smoothing_keeps_a_corner_cut_as_it_was() {
+    // The diagonal (0,0) -> (3,3) passes the corner (2,2) between the blocked (1,2) and (2,1):
+    // line of sight with corner cutting only.
+    let g = ascii(&["....", ".#..", "..#.", "...."]);
+    let field = distance_transform(&g);
+    let path = astar(&g, c(0, 0), c(3, 3), CUT);
+    assert_eq!(path, vec![c(0, 0), c(1, 1), c(2, 2), c(3, 3)]);
+    let p = post_process(
+        &path,
+        &g,
+        &field,
+        CUT,
+        PostProcess::Smooth,
+        &SmoothParams::default(),
+    )
+    .unwrap();
+    let pts = &p.points_world_m;
+    // Densified into ceil(3 sqrt 2) = 5 pieces, none moved: a straight line has nothing to
+    // smooth, and the pieces at the corner are not free without corner cutting.
+    assert_eq!(pts.len(), 6);
+    assert_eq!(pts.first(), Some(&[0.5, 0.5]));
+    assert_eq!(pts.last(), Some(&[3.5, 3.5]));
+    assert!(pts.iter().all(|q| on_segment(*q, [0.5, 0.5], [3.5, 3.5])));
+    assert!(pts.windows(2).any(|w| !segment_is_free(&g, w[0], w[1])));
+    assert!(close(p.after.length_m, 3.0 * SQRT_2));
+    // Between the four centres around the corner, d(1,1) = d(2,2) = 1 and d(2,1) = d(1,2) = 0;
+    // along the diagonal the interpolant is (1 − t)² + t², lowest at the corner: 0.5.
+    assert!(close(p.after.min_clearance_m, 0.5));
+}
+
+#[test]
 fn smoothing_degenerate_input_returns_promptly() {
     let g = OccupancyGrid::new(4, 4, 1.0).unwrap();
     let p = SmoothParams::default();
