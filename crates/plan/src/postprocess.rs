@@ -13,8 +13,10 @@
 //!
 //! Every figure is reported before and after by [`polyline_quality`] (length, turns, total
 //! heading change, minimum clearance from the raw grid's distance field). The paper (Li, Wei &
-//! Wu 2025) plans on the grid only and names smoothing as future work; nothing here changes a
-//! planner's result.
+//! Wu 2025) plans on the grid only and names curve optimisation with cubic B-splines as future
+//! work (Sec. 6.2). We take Nav2's simple smoother instead: it moves points of the polyline one
+//! at a time, so each move can be checked against the grid and refused, while a spline leaves
+//! its control polygon between the checked points. Nothing here changes a planner's result.
 //!
 //! Frames: world points are `[x, y]` in metres; the *grid frame* used inside is continuous cell
 //! units, cell `(i, j)` being the square `[i, i + 1] × [j, j + 1]` (its centre at `i + ½, j + ½`).
@@ -78,6 +80,7 @@ impl std::str::FromStr for PostProcess {
 /// "Simple Smoother": `w_data` 0.2, `w_smooth` 0.3, `tolerance` 1e-10, `max_its` 1000,
 /// `do_refinement` true with `refinement_num` 2) and a densify step of one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SmoothParams {
     /// Weight pulling each point back to the input (`w_data`), default 0.2.
     pub w_data: f64,
@@ -171,19 +174,23 @@ impl SmoothParams {
 /// [`crate::metrics::count_turns`] does; a smoothed bend counts once it turns by more than it.
 pub const DEFAULT_TURN_THRESHOLD_RAD: f64 = PI / 8.0;
 
-/// A heading change of at most this, rad, counts as going straight in [`polyline_quality`]
-/// (rounding noise and the smoother's decaying tails along straight stretches; 1e-3 rad is
-/// 0.06°). It ends a run of small changes.
-pub const STRAIGHT_TOLERANCE_RAD: f64 = 1e-3;
+/// A vertex turning by at most this per cell of polyline around it (1°, rad per cell: a local
+/// turning radius of more than 57 cells) counts as going straight in [`polyline_quality`], and
+/// ends a run of small changes. It separates two bends that the smoother joined by a stretch
+/// of slowly decaying tiny changes (a few tenths of a degree per cell on our maps), and ignores
+/// rounding noise; a grid path's smallest change, 45° over at most √2 cells on either side, is
+/// far above it. Per cell rather than per vertex, so that densifying a polyline more finely
+/// does not turn a bend into a straight line.
+pub const STRAIGHT_RAD_PER_CELL: f64 = PI / 180.0;
 
 /// Length, turns and minimum clearance of a world polyline ([`polyline_quality`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PathQuality {
-    /// Sum of the segment lengths, m.
+    /// Sum of the segment lengths, m (Eq. 18–19 for any polyline).
     pub length_m: f64,
-    /// Turns by the rule of [`polyline_quality`].
+    /// Turns by the rule of [`polyline_quality`] (`N_turn` of Eq. 24).
     pub turns: usize,
-    /// `Σ |Δφ|` over the vertices, rad (as Eq. 24's heading term).
+    /// `Σ |Δφ|` over the vertices, rad (Eq. 24's heading term).
     pub total_heading_change_rad: f64,
     /// The smallest clearance along the whole polyline, m (see [`polyline_quality`]);
     /// `f64::INFINITY` (JSON `null`) on a map without obstacles or for no points.
@@ -379,7 +386,8 @@ fn grid_from_world(grid: &OccupancyGrid, p_world_m: [f64; 2]) -> [f64; 2] {
 /// Whether the robot centre may move along the world segment from `a_world_m` to `b_world_m`
 /// on `grid`: true when every cell whose closed square the segment meets is free, the squares
 /// grown by 1e-9 cell against rounding (the `NoCornerCutting` reading of line of sight for any
-/// two points; outside the grid counts as blocked). A segment through an exact cell corner needs
+/// two points; outside the grid counts as blocked, so a segment touching the grid's border is
+/// not free). A segment through an exact cell corner needs
 /// all four cells there free; one running along a cell edge needs the cells on both sides free.
 /// Between two cell centres it agrees with [`line_of_sight`] under `NoCornerCutting`.
 /// Non-finite points are not free. Cost: one look-up per cell met.
@@ -392,6 +400,13 @@ pub fn segment_is_free(grid: &OccupancyGrid, a_world_m: [f64; 2], b_world_m: [f6
     let e = SEGMENT_MARGIN_CELLS;
     let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
     let (x_lo, x_hi) = (p[0].min(q[0]), p[0].max(q[0]));
+    let (y_lo, y_hi) = (p[1].min(q[1]), p[1].max(q[1]));
+    // A segment that meets a square outside the grid is blocked; so only segments within the
+    // grid are traversed, and the loops below stay bounded by the grid's size.
+    let (width, height) = (grid.width() as f64, grid.height() as f64);
+    if x_lo - e <= 0.0 || y_lo - e <= 0.0 || x_hi + e >= width || y_hi + e >= height {
+        return false;
+    }
     // Columns c whose grown range [c − e, c + 1 + e] meets [x_lo, x_hi].
     let first_col = (x_lo - e).ceil() as i64 - 1;
     let last_col = (x_hi + e).floor() as i64;
@@ -426,9 +441,10 @@ fn distance_m(a: [f64; 2], b: [f64; 2]) -> f64 {
     (b[0] - a[0]).hypot(b[1] - a[1])
 }
 
-/// The polyline with every segment split into equal pieces of at most `step_m`; repeated
+/// The polyline with every segment split into equal pieces of at most `step_m` (but into no
+/// more than `max_pieces`, and a segment of infinite or NaN length not at all); repeated
 /// points are dropped, every input vertex is kept exactly.
-fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
+fn densify(points: &[[f64; 2]], step_m: f64, max_pieces: usize) -> Vec<[f64; 2]> {
     let mut out: Vec<[f64; 2]> = points.first().copied().into_iter().collect();
     for &b in points.iter().skip(1) {
         let Some(&a) = out.last() else { break };
@@ -436,7 +452,11 @@ fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
         if length_m == 0.0 {
             continue;
         }
-        let pieces = (length_m / step_m).ceil().max(1.0) as usize;
+        let pieces = if length_m.is_finite() {
+            ((length_m / step_m).ceil() as usize).clamp(1, max_pieces.max(1))
+        } else {
+            1
+        };
         out.extend((1..pieces).map(|k| lerp(a, b, k as f64 / pieces as f64)));
         out.push(b);
     }
@@ -447,7 +467,8 @@ fn densify(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
 /// keeping it collision-free.
 ///
 /// 1. The polyline is densified to segments of at most `densify_step_cells` cells, so that a
-///    corner is rounded over several points (repeated points are dropped).
+///    corner is rounded over several points (repeated points are dropped; a segment is split
+///    into no more pieces than the grid's diagonal needs).
 /// 2. A pass sweeps the interior points in order (Gauss–Seidel, as Nav2): with `x` the pass's
 ///    data and `y` the current points,
 ///    `y_i ← y_i + w_data (x_i − y_i) + w_smooth (y_{i+1} + y_{i−1} − 2 y_i)`,
@@ -474,9 +495,14 @@ pub fn smooth(
     if params.validate().is_err() {
         return points_world_m.to_vec();
     }
+    // A segment longer than the grid's diagonal cannot lie inside the grid (and so will not
+    // be smoothed): splitting it finer than that is wasted.
+    let diagonal_cells = (grid.width() as f64).hypot(grid.height() as f64);
+    let max_pieces = (diagonal_cells / params.densify_step_cells).ceil() as usize + 1;
     let mut y = densify(
         points_world_m,
         params.densify_step_cells * grid.resolution_m(),
+        max_pieces,
     );
     if y.len() < 3 {
         return y;
@@ -520,7 +546,8 @@ fn smooth_pass(data: &[[f64; 2]], y: &mut [[f64; 2]], grid: &OccupancyGrid, para
 /// - Headings are those of the segments, skipping repeated points; `Δφ` at a vertex is the
 ///   change between the segments before and after it, wrapped to (−π, π];
 ///   `total_heading_change_rad` is `Σ |Δφ|`.
-/// - Turns: a change of at most [`STRAIGHT_TOLERANCE_RAD`] is straight. The other vertices form
+/// - Turns: a vertex whose change is at most [`STRAIGHT_RAD_PER_CELL`] times the mean length
+///   (in cells) of its two segments goes straight. The other vertices form
 ///   runs of consecutive changes of one sign (a bend); a straight vertex or a change of sign
 ///   ends a run. A run counts as many turns as it has changes above `turn_threshold_rad`, and
 ///   as one turn when it has none but its changes add up to more than the threshold (a bend
@@ -547,16 +574,29 @@ pub fn polyline_quality(
         .windows(2)
         .map(|w| distance_m(w[0], w[1]))
         .sum();
-    let headings: Vec<f64> = points_world_m
+    // (heading, length in cells) of each segment of non-zero length.
+    let segments: Vec<(f64, f64)> = points_world_m
         .windows(2)
         .filter(|w| w[0] != w[1])
-        .map(|w| (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]))
+        .map(|w| {
+            (
+                (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]),
+                distance_m(w[0], w[1]) / grid.resolution_m(),
+            )
+        })
         .collect();
-    let changes: Vec<f64> = headings
+    // (Δφ, the largest change that is still straight there) at each vertex between two.
+    let changes: Vec<(f64, f64)> = segments
         .windows(2)
-        .map(|h| wrap_angle_rad(h[1] - h[0]))
+        .map(|s| {
+            let around_cells = 0.5 * (s[0].1 + s[1].1);
+            (
+                wrap_angle_rad(s[1].0 - s[0].0),
+                STRAIGHT_RAD_PER_CELL * around_cells,
+            )
+        })
         .collect();
-    let total_heading_change_rad = changes.iter().map(|c| c.abs()).sum();
+    let total_heading_change_rad = changes.iter().map(|c| c.0.abs()).sum();
     let lattice: Vec<[f64; 2]> = points_world_m
         .iter()
         .map(|&p| {
@@ -580,16 +620,16 @@ pub fn polyline_quality(
     }
 }
 
-/// The turn rule of [`polyline_quality`] over the heading changes, rad.
-fn count_bends(changes_rad: &[f64], threshold_rad: f64) -> usize {
+/// The turn rule of [`polyline_quality`] over `(Δφ, straight limit)` pairs, rad.
+fn count_bends(changes_rad: &[(f64, f64)], threshold_rad: f64) -> usize {
     let (mut turns, mut run_sign, mut run_sum_rad, mut run_big) = (0, 0.0, 0.0, 0);
     let mut close = |run_sum_rad: &mut f64, run_big: &mut usize| {
         turns += (*run_big).max(usize::from(*run_sum_rad > threshold_rad));
         *run_sum_rad = 0.0;
         *run_big = 0;
     };
-    for &c in changes_rad {
-        let sign = if c.abs() <= STRAIGHT_TOLERANCE_RAD {
+    for &(c, straight_rad) in changes_rad {
+        let sign = if c.abs() <= straight_rad {
             0.0
         } else {
             c.signum()
@@ -679,26 +719,34 @@ mod tests {
 
     #[test]
     fn densify_splits_into_equal_pieces_and_keeps_vertices() {
-        let d = densify(&[[0.0, 0.0], [0.0, 0.0], [2.5, 0.0], [2.5, 1.0]], 1.0);
+        let d = densify(&[[0.0, 0.0], [0.0, 0.0], [2.5, 0.0], [2.5, 1.0]], 1.0, 100);
         // 2.5 m in ceil(2.5) = 3 pieces of 5/6 m, then 1 m in one piece.
         assert_eq!(d.len(), 5);
         assert_eq!(d[0], [0.0, 0.0]);
         assert!((d[1][0] - 2.5 / 3.0).abs() < 1e-12);
         assert_eq!(d[3], [2.5, 0.0]);
         assert_eq!(d[4], [2.5, 1.0]);
+        // Capped pieces and an infinite segment.
+        assert_eq!(densify(&[[0.0, 0.0], [10.0, 0.0]], 1.0, 4).len(), 5);
+        let far = densify(&[[0.0, 0.0], [f64::INFINITY, 0.0]], 1.0, 4);
+        assert_eq!(far, vec![[0.0, 0.0], [f64::INFINITY, 0.0]]);
     }
 
     #[test]
     fn bends_merge_small_changes_and_count_big_ones_each() {
         let t = PI / 8.0;
+        let bends = |changes: &[f64]| {
+            let pairs: Vec<(f64, f64)> = changes.iter().map(|&c| (c, 0.01)).collect();
+            count_bends(&pairs, t)
+        };
         // Four small left changes of 0.15 rad (sum 0.6 > π/8): one bend.
-        assert_eq!(count_bends(&[0.15, 0.15, 0.15, 0.15], t), 1);
+        assert_eq!(bends(&[0.15, 0.15, 0.15, 0.15]), 1);
         // Small changes of both signs below the threshold: no turn.
-        assert_eq!(count_bends(&[0.2, -0.2, 0.2, -0.2], t), 0);
+        assert_eq!(bends(&[0.2, -0.2, 0.2, -0.2]), 0);
         // Two 45° changes in a row (a grid path E -> NE -> N): two turns.
-        assert_eq!(count_bends(&[PI / 4.0, PI / 4.0], t), 2);
-        // Two bends of one sign separated by a straight vertex: two turns.
-        assert_eq!(count_bends(&[0.3, 0.3, 0.0, 0.3, 0.3], t), 2);
-        assert_eq!(count_bends(&[0.3, 0.3], f64::NAN), 0);
+        assert_eq!(bends(&[PI / 4.0, PI / 4.0]), 2);
+        // Two bends of one sign separated by a straight vertex (below the 0.01 limit): two.
+        assert_eq!(bends(&[0.3, 0.3, 0.005, 0.3, 0.3]), 2);
+        assert_eq!(count_bends(&[(0.3, 0.0), (0.3, 0.0)], f64::NAN), 0);
     }
 }

@@ -157,6 +157,28 @@ fn corner_rule_decides_a_diagonal_between_blocked_corners() {
     }
 }
 
+#[test]
+fn world_segments_touching_a_blocked_square_are_not_free() {
+    // Centre cell (1, 1) blocked: its closed square is [1, 2] x [1, 2].
+    let g = ascii(&["...", ".#.", "..."]);
+    assert!(segment_is_free(&g, [0.5, 0.5], [2.5, 0.5]));
+    assert!(segment_is_free(&g, [0.5, 0.9], [2.5, 0.9]));
+    // Along the edge y = 1 of the blocked square, and ending on its corner.
+    assert!(!segment_is_free(&g, [0.5, 1.0], [2.5, 1.0]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [1.0, 1.0]));
+    assert!(segment_is_free(&g, [0.5, 0.5], [0.99, 0.99]));
+    // Through the blocked square.
+    assert!(!segment_is_free(&g, [0.5, 0.5], [2.5, 2.5]));
+    // On the grid's border, outside it, far outside, not a number.
+    assert!(!segment_is_free(&g, [0.0, 0.5], [0.5, 0.5]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [-0.5, 0.5]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [-1e300, 1e300]));
+    assert!(!segment_is_free(&g, [0.5, 0.5], [f64::NAN, 0.5]));
+    // A point is a segment too.
+    assert!(segment_is_free(&g, [2.5, 2.5], [2.5, 2.5]));
+    assert!(!segment_is_free(&g, [1.5, 1.5], [1.5, 1.5]));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -372,6 +394,69 @@ fn smoothing_stays_clear_of_the_obstacle_inside_a_bend() {
 }
 
 #[test]
+fn smoothing_keeps_a_corner_cut_as_it_was() {
+    // The diagonal (0,0) -> (3,3) passes the corner (2,2) between the blocked (1,2) and (2,1):
+    // line of sight with corner cutting only.
+    let g = ascii(&["....", ".#..", "..#.", "...."]);
+    let field = distance_transform(&g);
+    let path = astar(&g, c(0, 0), c(3, 3), CUT);
+    assert_eq!(path, vec![c(0, 0), c(1, 1), c(2, 2), c(3, 3)]);
+    let p = post_process(
+        &path,
+        &g,
+        &field,
+        CUT,
+        PostProcess::Smooth,
+        &SmoothParams::default(),
+    )
+    .unwrap();
+    let pts = &p.points_world_m;
+    // Densified into ceil(3 sqrt 2) = 5 pieces, none moved: a straight line has nothing to
+    // smooth, and the pieces at the corner are not free without corner cutting.
+    assert_eq!(pts.len(), 6);
+    assert_eq!(pts.first(), Some(&[0.5, 0.5]));
+    assert_eq!(pts.last(), Some(&[3.5, 3.5]));
+    assert!(pts.iter().all(|q| on_segment(*q, [0.5, 0.5], [3.5, 3.5])));
+    assert!(pts.windows(2).any(|w| !segment_is_free(&g, w[0], w[1])));
+    assert!(close(p.after.length_m, 3.0 * SQRT_2));
+    // Between the four centres around the corner, d(1,1) = d(2,2) = 1 and d(2,1) = d(1,2) = 0;
+    // along the diagonal the interpolant is (1 − t)² + t², lowest at the corner: 0.5.
+    assert!(close(p.after.min_clearance_m, 0.5));
+}
+
+#[test]
+fn smoothing_degenerate_input_returns_promptly() {
+    let g = OccupancyGrid::new(4, 4, 1.0).unwrap();
+    let p = SmoothParams::default();
+    assert!(smooth(&[], &g, &p).is_empty());
+    assert_eq!(smooth(&[[0.5, 0.5]], &g, &p), vec![[0.5, 0.5]]);
+    // A segment to infinity is not split; a huge one into no more pieces than the grid's
+    // diagonal (sqrt(32) = 5.66 cells) needs: at most 7.
+    let far = smooth(&[[0.5, 0.5], [f64::INFINITY, 0.5]], &g, &p);
+    assert_eq!(far, vec![[0.5, 0.5], [f64::INFINITY, 0.5]]);
+    let huge = smooth(&[[0.5, 0.5], [1e12, 0.5]], &g, &p);
+    assert!(huge.len() <= 8);
+    assert_eq!(huge.last(), Some(&[1e12, 0.5]));
+    // Invalid parameters: the input as it is.
+    let bad = SmoothParams { w_data: -1.0, ..p };
+    let l = [[0.5, 0.5], [2.5, 0.5], [2.5, 2.5]];
+    assert_eq!(smooth(&l, &g, &bad), l.to_vec());
+}
+
+#[test]
+fn smooth_params_deserialize_with_defaults() {
+    let p: SmoothParams = serde_json::from_str(r#"{"w_smooth": 0.25}"#).unwrap();
+    assert_eq!(
+        p,
+        SmoothParams {
+            w_smooth: 0.25,
+            ..SmoothParams::default()
+        }
+    );
+    assert!(serde_json::from_str::<SmoothParams>(r#"{"w_smoth": 0.25}"#).is_err());
+}
+
+#[test]
 fn smoothing_is_a_pure_function_of_its_input() {
     let (g, path) = wall_and_path();
     let field = distance_transform(&g);
@@ -519,6 +604,25 @@ fn turns_of_grid_paths_and_of_smooth_curves() {
     assert!(close(
         bend.total_heading_change_rad,
         FRAC_PI_2 * 19.0 / 20.0
+    ));
+    // Two left bends of 3 × 0.15 rad (each 0.45 > π/8) joined by a 10-cell stretch turning
+    // 0.005 rad (0.29°) per cell, straight by the 1° per cell rule: two turns, not one.
+    let mut heading = 0.0f64;
+    let mut joined = vec![[0.0, 0.0]];
+    let turns_rad = [[0.15; 3].as_slice(), &[0.005; 10], &[0.15; 3]].concat();
+    for dphi in std::iter::once(0.0)
+        .chain(turns_rad.iter().copied())
+        .chain([0.0])
+    {
+        heading += dphi;
+        let p = *joined.last().unwrap();
+        joined.push([p[0] + heading.cos(), p[1] + heading.sin()]);
+    }
+    let two = q(&joined);
+    assert_eq!(two.turns, 2);
+    assert!(close(
+        two.total_heading_change_rad,
+        6.0 * 0.15 + 10.0 * 0.005
     ));
     // A small jog: +0.2 rad then −0.2 rad, each below π/8 and of opposite signs: no turn.
     let (s, co) = 0.2f64.sin_cos();
