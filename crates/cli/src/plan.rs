@@ -79,6 +79,10 @@ pub struct PlanArgs {
     /// Inflate obstacles by this radius (m) before planning.
     #[arg(long, default_value_t = 0.0)]
     inflate_m: f64,
+    /// Robot URDF whose energy constants (calibrated on the simulated robot) score E and R
+    /// (Eq. 24–31) and `ieaco-r`'s ranking. Default: the TurtleBot3 Burger, built in.
+    #[arg(long)]
+    robot: Option<PathBuf>,
     /// Safety radius R_s of Eq. 20–23, m. Default: 0.5 (Table 5), or the inflation radius plus
     /// one cell when inflating.
     #[arg(long)]
@@ -177,11 +181,17 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         None => SafetyParams::default(),
     };
     safety.validate()?;
+    let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    let objective = MetricsConfig {
+        safety,
+        energy: Some(crate::robot::default_energy_constants(&robot)?),
+        ..MetricsConfig::default()
+    };
     let distance = distance_transform(&grid);
     let mut planners = Vec::new();
     for name in &args.planner {
         let overrides = overrides_for(name, &args.set)?;
-        planners.push(registry::make_planner(name, &overrides)?);
+        planners.push(registry::make_planner_for(name, &overrides, &objective)?);
     }
     let detail = planners.len() == 1 && args.runs == 1;
     let mut run_values = Vec::new();
@@ -208,9 +218,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             let metrics = match &result {
                 Ok(o) => {
                     let config = MetricsConfig {
-                        safety,
                         time_term_s: compute_time_s,
-                        ..MetricsConfig::default()
+                        ..objective
                     };
                     Some(PathMetrics::evaluate(&o.path, &grid, &distance, &config)?)
                 }

@@ -16,6 +16,9 @@
 //! own maps, or on the held-out maps of `worlds/heldout` (`ACO_TABLE_MAPS=worlds/heldout`),
 //! drawn after the `ieaco-asrank` preset was chosen on the default maps.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::path::Path;
 use std::time::Instant;
 
@@ -185,13 +188,14 @@ fn main() {
             );
             println!("{}", RunSummary::header());
             for preset in &presets {
-                let planner = match AcoPlanner::preset(preset, &overrides) {
-                    Ok(p) => p,
-                    Err(e) => {
-                        println!("{preset}: {e}");
-                        continue;
-                    }
-                };
+                let planner =
+                    match AcoPlanner::preset_for(preset, &overrides, &common::pinned_objective()) {
+                        Ok(p) => p,
+                        Err(e) => {
+                            println!("{preset}: {e}");
+                            continue;
+                        }
+                    };
                 let results: Vec<_> = (seed0..seed0 + seeds)
                     .map(|seed| {
                         let t = Instant::now();

@@ -181,24 +181,6 @@ pub fn safety_index(
     })
 }
 
-/// XL430-W250-T standby current, A (ROBOTIS e-manual, via `robot-facts.md`).
-pub const XL430_STANDBY_CURRENT_A: f64 = 0.052;
-/// XL430 current per N·m of output torque at 11.1 V, A/(N·m): 1.25 A at the 1.4 N·m stall
-/// torque (`robot-facts.md`, the torque–current line).
-pub const XL430_CURRENT_PER_TORQUE_A_PER_NM: f64 = 1.25 / 1.4;
-/// XL430 no-load speed at 11.1 V, rad/s (57 rpm; `robot-facts.md`).
-pub const XL430_NO_LOAD_SPEED_RAD_PER_S: f64 = 5.97;
-/// XL430 stall torque at 11.1 V, N·m (`robot-facts.md`).
-pub const XL430_STALL_TORQUE_NM: f64 = 1.4;
-/// TurtleBot3 Burger wheel radius, m (URDF; `robot-facts.md`).
-pub const BURGER_WHEEL_RADIUS_M: f64 = 0.033;
-/// TurtleBot3 Burger total mass, kg (sum of the URDF links; `robot-facts.md`).
-pub const BURGER_MASS_KG: f64 = 1.0017;
-/// Assumed torque each wheel motor delivers while cruising or turning in place, N·m. An
-/// estimate, not a measured fact: about 0.76 N of rolling resistance and sliding-caster drag on
-/// the 1 kg robot, split over two 0.033 m wheels. The simulator measures the real figure.
-pub const BURGER_CRUISE_WHEEL_TORQUE_NM: f64 = 0.0125;
-
 /// Robot constants of the analytic energy model (Eq. 24–28).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RobotEnergyConstants {
@@ -216,40 +198,6 @@ pub struct RobotEnergyConstants {
     pub mu1_j_per_rad: f64,
     /// `μ2` of Eq. 24, J per turn.
     pub mu2_j_per_turn: f64,
-}
-
-impl Default for RobotEnergyConstants {
-    /// TurtleBot3 Burger with two XL430-W250-T at 11.1 V, from `robot-facts.md`:
-    /// - `U` = 11.1 V: the LiPo's nominal voltage and the XL430's recommended supply.
-    /// - `I` = 2 × (0.052 A standby + 1.25/1.4 A/(N·m) × [`BURGER_CRUISE_WHEEL_TORQUE_NM`])
-    ///   ≈ 0.1263 A: both motors on the XL430 torque–current line at the assumed cruise torque.
-    /// - `v` = 5.97 rad/s × (1 − 0.0125/1.4) × 0.033 m ≈ 0.1953 m/s: the XL430's torque–speed
-    ///   line at 11.1 V at that torque, times the wheel radius (below the 0.22 m/s catalogue
-    ///   figure, as `robot-facts.md` warns).
-    /// - `P` = 11.1 V × the same current ≈ 1.402 W: turning in place, each wheel works against
-    ///   about the same drag (an assumption of the same kind).
-    /// - `ω` = 1.8 rad/s: Nav2 Regulated Pure Pursuit's `rotate_to_heading_angular_vel`.
-    /// - `μ1` = 0 J/rad: the paper gives no value, and `E_θ = P θ / ω` already charges every
-    ///   radian turned; a non-zero `μ1` would count rotation twice.
-    /// - `μ2` = ½ m v² ≈ 0.0191 J per turn with m = 1.0017 kg: the kinetic energy lost stopping
-    ///   to turn in place (no regenerative braking).
-    fn default() -> Self {
-        let current_a = 2.0
-            * (XL430_STANDBY_CURRENT_A
-                + XL430_CURRENT_PER_TORQUE_A_PER_NM * BURGER_CRUISE_WHEEL_TORQUE_NM);
-        let wheel_speed_rad_per_s = XL430_NO_LOAD_SPEED_RAD_PER_S
-            * (1.0 - BURGER_CRUISE_WHEEL_TORQUE_NM / XL430_STALL_TORQUE_NM);
-        let speed_m_per_s = wheel_speed_rad_per_s * BURGER_WHEEL_RADIUS_M;
-        Self {
-            voltage_v: 11.1,
-            translate_current_a: current_a,
-            speed_m_per_s,
-            rotate_power_w: 11.1 * current_a,
-            rotate_speed_rad_per_s: 1.8,
-            mu1_j_per_rad: 0.0,
-            mu2_j_per_turn: 0.5 * BURGER_MASS_KG * speed_m_per_s * speed_m_per_s,
-        }
-    }
 }
 
 impl RobotEnergyConstants {
@@ -410,17 +358,57 @@ pub fn objective(
 }
 
 /// Everything [`PathMetrics::evaluate`] needs besides the path, grid and distance field.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MetricsConfig {
     /// Safety index parameters (Eq. 20–23).
     pub safety: SafetyParams,
-    /// Robot constants of the energy model (Eq. 24–28).
-    pub energy: RobotEnergyConstants,
+    /// Robot constants of the energy model (Eq. 24–28): the robot's, from the caller. The
+    /// planner crate knows no robot; `antnav_scenario::calibrate` measures them on the
+    /// simulated robot. Default `None`, which [`MetricsConfig::energy_constants`] (and so E and
+    /// R) refuses.
+    pub energy: Option<RobotEnergyConstants>,
     /// Weights of R (Eq. 31).
     pub weights: ObjectiveWeights,
     /// `T` of Eq. 29–31, s: the caller's measured planning time (plus travel time when the
     /// path was driven). Algorithm crates read no clock, so the caller passes it; default 0.
     pub time_term_s: f64,
+}
+
+impl Default for MetricsConfig {
+    /// Default safety parameters and weights, no energy constants, no time term.
+    fn default() -> Self {
+        Self {
+            safety: SafetyParams::default(),
+            energy: None,
+            weights: ObjectiveWeights::default(),
+            time_term_s: 0.0,
+        }
+    }
+}
+
+impl MetricsConfig {
+    /// Default safety parameters and weights with the robot's energy constants `energy`.
+    pub fn with_energy(energy: RobotEnergyConstants) -> Self {
+        Self {
+            energy: Some(energy),
+            ..Self::default()
+        }
+    }
+
+    /// The energy constants, validated; an error saying they were not given when absent.
+    pub fn energy_constants(&self) -> Result<&RobotEnergyConstants, PlanError> {
+        let k = self
+            .energy
+            .as_ref()
+            .ok_or_else(|| PlanError::InvalidParameter {
+                name: "energy",
+                reason: "no robot energy constants were given (Eq. 24-28 need the robot's; \
+                     antnav_scenario::calibrate measures them on the simulated robot)"
+                    .into(),
+            })?;
+        k.validate()?;
+        Ok(k)
+    }
 }
 
 /// The metrics of one path (Eq. 18–31).
@@ -506,7 +494,12 @@ impl PathMetrics {
             &config.safety,
             diagonal_m,
         )?;
-        let energy = energy(length_m, heading_change_rad, turns, &config.energy)?;
+        let energy = energy(
+            length_m,
+            heading_change_rad,
+            turns,
+            config.energy_constants()?,
+        )?;
         let objective = objective(
             &config.weights,
             length_m,
@@ -523,5 +516,23 @@ impl PathMetrics {
             energy,
             objective,
         })
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::RobotEnergyConstants;
+
+    /// Valid energy constants for the crate's unit tests (any valid numbers do).
+    pub(crate) fn energy() -> RobotEnergyConstants {
+        RobotEnergyConstants {
+            voltage_v: 10.0,
+            translate_current_a: 0.2,
+            speed_m_per_s: 0.2,
+            rotate_power_w: 2.0,
+            rotate_speed_rad_per_s: 1.5,
+            mu1_j_per_rad: 0.0,
+            mu2_j_per_turn: 0.02,
+        }
     }
 }

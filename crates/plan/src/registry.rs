@@ -60,15 +60,8 @@ pub fn make_planner_for(
     objective: &crate::metrics::MetricsConfig,
 ) -> Result<Box<dyn Planner>, PlanError> {
     if crate::aco::PRESET_NAMES.contains(&name) {
-        let mut config =
-            crate::aco::AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
-                name: "planner",
-                reason: format!("unknown ACO preset `{name}`"),
-            })?;
-        config.objective = *objective;
-        return Ok(Box::new(crate::aco::AcoPlanner::new(
-            name,
-            config.with_overrides(overrides)?,
+        return Ok(Box::new(crate::aco::AcoPlanner::preset_for(
+            name, overrides, objective,
         )?));
     }
     make_planner(name, overrides)
@@ -98,8 +91,9 @@ mod tests {
 
     #[test]
     fn every_listed_name_makes_a_planner_of_that_name() {
+        let objective = crate::metrics::MetricsConfig::with_energy(crate::metrics::tests::energy());
         for name in planner_names() {
-            let planner = make_planner(name, &[]).unwrap();
+            let planner = make_planner_for(name, &[], &objective).unwrap();
             assert_eq!(planner.name(), name);
         }
     }
@@ -140,8 +134,11 @@ mod tests {
 
     #[test]
     fn make_planner_for_hands_the_objective_to_the_colony() {
-        let mut objective = crate::metrics::MetricsConfig::default();
-        objective.energy.voltage_v = -1.0;
+        let mut objective =
+            crate::metrics::MetricsConfig::with_energy(crate::metrics::tests::energy());
+        if let Some(k) = objective.energy.as_mut() {
+            k.voltage_v = -1.0;
+        }
         // ieaco-r ranks ants by R, so it validates the energy constants it was given ...
         let Err(PlanError::InvalidParameter { name, .. }) =
             make_planner_for("ieaco-r", &[], &objective)

@@ -4,6 +4,8 @@
 // Test helpers fail the test on bad fixtures.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::PathBuf;
 
 use antnav_grid::CellState::{Free as F, Occupied as O};
@@ -36,7 +38,7 @@ fn small(preset: &str, extra: &[(&str, &str)]) -> AcoPlanner {
         ("iterations".to_string(), "12".to_string()),
     ];
     o.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
-    AcoPlanner::preset(preset, &o).unwrap()
+    AcoPlanner::preset_for(preset, &o, &common::pinned_objective()).unwrap()
 }
 
 fn in_pool(threads: usize, f: impl FnOnce() -> PlanOutcome + Send) -> PlanOutcome {

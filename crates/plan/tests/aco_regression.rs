@@ -8,6 +8,8 @@
 // Test helpers fail the test on bad fixtures.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::PathBuf;
 
 use antnav_grid::io::matrix::read_matrix;
@@ -43,7 +45,8 @@ fn hashes(name: &str) -> Vec<u64> {
     ];
     let mut out = Vec::new();
     for preset in PRESET_NAMES {
-        let planner = AcoPlanner::preset(preset, &overrides).unwrap();
+        let planner =
+            AcoPlanner::preset_for(preset, &overrides, &common::pinned_objective()).unwrap();
         for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
             let request = PlanRequest::new(&grid, start, goal).with_diagonal(rule);
             let outcome = planner.plan(&request, 5, &mut NoopObserver).unwrap();

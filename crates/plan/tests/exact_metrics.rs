@@ -170,19 +170,24 @@ fn energy_of_the_hand_path() {
 }
 
 #[test]
-fn default_energy_constants_follow_the_burger_facts() {
-    // I = 2 (0.052 + 1.25/1.4 · 0.0125) = 0.12632142857142858 A;
-    // v = 5.97 (1 − 0.0125/1.4) 0.033 = 0.19525098214285713 m/s; P = 11.1 I = 1.4021678571 W;
-    // μ2 = ½ · 1.0017 · v² = 0.019093877517998743 J.
-    let k = RobotEnergyConstants::default();
-    assert_eq!(k.voltage_v, 11.1);
-    assert!(close(k.translate_current_a, 0.12632142857142858));
-    assert!(close(k.speed_m_per_s, 0.19525098214285713));
-    assert!(close(k.rotate_power_w, 1.4021678571428573));
-    assert_eq!(k.rotate_speed_rad_per_s, 1.8);
-    assert_eq!(k.mu1_j_per_rad, 0.0);
-    assert!(close(k.mu2_j_per_turn, 0.019093877517998743));
-    assert!(k.validate().is_ok());
+fn the_planner_crate_has_no_robot_constants_of_its_own() {
+    // The default metrics carry no energy constants: E (Eq. 24-28) and R refuse them until the
+    // caller passes the robot's (calibrated on the simulated robot by antnav-scenario).
+    let config = MetricsConfig::default();
+    assert_eq!(config.energy, None);
+    let Err(PlanError::InvalidParameter { name, reason }) = config.energy_constants() else {
+        panic!("absent constants must be refused");
+    };
+    assert_eq!(name, "energy");
+    assert!(reason.contains("calibrate"), "{reason}");
+    let g = OccupancyGrid::new(3, 1, 1.0).unwrap();
+    let path = [c(0, 0), c(1, 0)];
+    assert!(PathMetrics::evaluate_with_clearance(&path, &g, |_| 1.0, &config).is_err());
+    let k = hand_constants();
+    assert_eq!(
+        MetricsConfig::with_energy(k).energy_constants().unwrap(),
+        &k
+    );
 }
 
 #[test]
@@ -268,7 +273,7 @@ fn bottom_row_case() -> (OccupancyGrid, Vec<GridCoord>, MetricsConfig) {
             safety_radius_m: 2.1,
             varpi: 1e-6,
         },
-        energy: hand_constants(),
+        energy: Some(hand_constants()),
         weights: ObjectiveWeights::length_only(),
         time_term_s: 0.0,
     };

@@ -621,7 +621,7 @@ impl AcoConfig {
                     "objective-ranking needs at least one positive weight".into(),
                 ));
             }
-            self.objective.energy.validate()?;
+            self.objective.energy_constants()?;
             self.objective.safety.validate()?;
         }
         if self.rank_width == 0 {
@@ -742,7 +742,8 @@ mod tests {
         };
         // The Table 2 ladder: each preset adds one strategy.
         for (level, name) in PRESET_NAMES[..7].iter().enumerate() {
-            let c = AcoConfig::preset(name).unwrap();
+            let mut c = AcoConfig::preset(name).unwrap();
+            c.objective.energy = Some(crate::metrics::tests::energy());
             c.validate().unwrap();
             let f = flags(&c);
             for (i, on) in f.iter().enumerate() {
@@ -825,6 +826,7 @@ mod tests {
         };
         for name in AcoConfig::PARAMETER_NAMES {
             let mut c = AcoConfig::ieaco();
+            c.objective.energy = Some(crate::metrics::tests::energy());
             let before = c.clone();
             c.set(name, value(name)).unwrap();
             if c == before && value(name) == "false" {

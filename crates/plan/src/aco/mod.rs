@@ -60,6 +60,25 @@ impl AcoPlanner {
         Self::new(name, config.with_overrides(overrides)?)
     }
 
+    /// [`AcoPlanner::preset`] with the objective R (Eq. 31) scored with `objective`: the
+    /// robot's energy constants, safety radius and weights, which presets that rank ants by R
+    /// (`ieaco-r`) need. Overrides apply after it (`h-length=...` changes its weights).
+    pub fn preset_for(
+        name: &str,
+        overrides: &[(String, String)],
+        objective: &crate::metrics::MetricsConfig,
+    ) -> Result<Self, PlanError> {
+        let mut config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
+            name: "planner",
+            reason: format!(
+                "unknown ACO preset `{name}` (known: {})",
+                PRESET_NAMES.join(", ")
+            ),
+        })?;
+        config.objective = *objective;
+        Self::new(name, config.with_overrides(overrides)?)
+    }
+
     /// The configuration.
     pub fn config(&self) -> &AcoConfig {
         &self.config
