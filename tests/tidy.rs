@@ -39,7 +39,9 @@ fn crate_sources(krate: &str) -> Vec<(PathBuf, String)> {
         .collect()
 }
 
-const CRATES: [&str; 6] = ["grid", "plan", "world", "robot", "sim", "cli"];
+const CRATES: [&str; 8] = [
+    "grid", "plan", "world", "robot", "sim", "track", "scenario", "cli",
+];
 
 #[test]
 fn heavy_dependencies_stay_in_their_crates() {
@@ -67,7 +69,7 @@ fn heavy_dependencies_stay_in_their_crates() {
 
 #[test]
 fn algorithm_crates_read_no_clock_and_use_no_global_rng() {
-    for krate in ["grid", "plan", "world", "robot", "sim"] {
+    for krate in ["grid", "plan", "world", "robot", "sim", "track"] {
         for (path, text) in crate_sources(krate) {
             for banned in ["Instant::now", "SystemTime", "thread_rng", "rand::rng()"] {
                 assert!(!text.contains(banned), "{} uses {banned}", path.display());

@@ -12,6 +12,8 @@ mod maps;
 
 mod movingai;
 mod plan;
+mod robot;
+mod run;
 
 /// antnav: IEACO global planning, tracking and simulation for mobile robots.
 #[derive(Debug, Parser)]
@@ -31,6 +33,9 @@ enum Command {
     Movingai(movingai::MovingAiArgs),
     /// Drive the simulated robot with a constant command and print the trajectory and energy.
     Drive(drive::DriveArgs),
+    /// Plan on a world, drive the plan with regulated pure pursuit in the simulator, and report
+    /// planned versus executed with measured energy and R.
+    Run(run::RunArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,6 +60,7 @@ fn main() -> ExitCode {
         }
         Command::Drive(args) => drive::run(args),
         Command::Movingai(args) => movingai::run(args),
+        Command::Run(args) => run::run(args),
     };
     match result {
         Ok(code) => code,

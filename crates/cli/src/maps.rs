@@ -22,3 +22,27 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
         _ => matrix::read_matrix(path)?,
     })
 }
+
+/// Reads a world to drive in by its extension: `.toml` an antnav world file; `.yaml`/`.yml` a
+/// ROS map_server map whose occupied and unknown cells become obstacles of its own resolution;
+/// any other grid map (`.map`, 0/1 matrix) becomes blocks of `cell_size_m` (the way the
+/// `worlds/*_blocks.toml` worlds are built from the paper's unit grids).
+pub fn load_world(path: &Path, cell_size_m: f64) -> Result<antnav_world::World> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    Ok(match ext.as_str() {
+        "toml" => antnav_world::World::from_file(path)?,
+        "yaml" | "yml" => {
+            let grid = ros::read_map_yaml(path)?;
+            let resolution_m = grid.resolution_m();
+            antnav_world::World::from_grid(&grid, resolution_m)?
+        }
+        _ => {
+            let grid = load_grid(path)?;
+            antnav_world::World::from_grid(&grid, cell_size_m)?
+        }
+    })
+}

@@ -1,0 +1,318 @@
+//! `antnav run`: plan on a world, post-process, drive the simulated robot along the path with
+//! regulated pure pursuit, and report planned versus executed with measured energy and R.
+//!
+//! `--format json` prints the `RunResult` object (its keys are the stable machine interface);
+//! text prints the same figures with units, for people. Exit codes: 0 reached, 1 not reached
+//! (collision, timeout, stall) or no path, 2 bad input.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use antnav_grid::DiagonalRule;
+use antnav_plan::postprocess::PostProcess;
+use antnav_scenario::{EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
+use anyhow::{Context, Result, bail};
+
+use crate::args::parse_numbers;
+use crate::maps::load_world;
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Human-readable text.
+    Text,
+    /// The `RunResult` as JSON on stdout.
+    Json,
+}
+
+/// Flags of `antnav run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// World: a `.toml` world file, a ROS map `.yaml`, or a grid map (`.map`, 0/1 matrix `.txt`)
+    /// built into blocks of `--cell-size-m`. Optional with `--pairs` when the pairs file names
+    /// its world.
+    #[arg(long)]
+    world: Option<PathBuf>,
+    /// Side of one grid-map cell in the driven world, m (grid maps only; ROS maps use their
+    /// resolution).
+    #[arg(long, default_value_t = 0.5)]
+    cell_size_m: f64,
+    /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
+    /// Default: the TurtleBot3 Burger of robots/, built in.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// Start pose `X,Y[,YAW]`: world frame, m; YAW in rad, or with a `deg` suffix (`90deg`).
+    /// Without YAW the robot starts facing its path.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pair")]
+    start: Option<String>,
+    /// Goal `X,Y[,YAW]`, as `--start`. Without YAW any final heading is accepted.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pair")]
+    goal: Option<String>,
+    /// Pairs file (see scenarios/pairs/); with `--pair` instead of `--start`/`--goal`.
+    #[arg(long, requires = "pair")]
+    pairs: Option<PathBuf>,
+    /// Name of the pair in `--pairs` to drive.
+    #[arg(long, requires = "pairs", conflicts_with_all = ["start", "goal"])]
+    pair: Option<String>,
+    /// Planner (see `antnav planners`).
+    #[arg(long, default_value = "astar")]
+    planner: String,
+    /// Seed of the planner.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Planner parameter override `KEY=VALUE` (or `PLANNER:KEY=VALUE` naming the planner).
+    #[arg(long = "set", value_name = "[PLANNER:]KEY=VALUE")]
+    set: Vec<String>,
+    /// Tracker parameter `NAME=VALUE`, with Nav2 Regulated Pure Pursuit's names
+    /// (`desired_linear_vel=0.15`, `xy_goal_tolerance=0.05`, ...).
+    #[arg(long = "tracker", value_name = "NAME=VALUE")]
+    tracker: Vec<String>,
+    /// Post-processing of the planned path: off, shortcut or smooth.
+    #[arg(long, default_value = "smooth")]
+    smooth: PostProcess,
+    /// Diagonal rule of the grid search: no-corner-cutting or corner-cutting.
+    #[arg(long, default_value = "no-corner-cutting")]
+    diagonal: DiagonalRule,
+    /// Inflation radius, m. Default: the robot footprint's circumscribed radius plus half a
+    /// cell diagonal (so the tracker's footprint check holds on every free cell).
+    #[arg(long, allow_hyphen_values = true)]
+    inflate_m: Option<f64>,
+    /// Which power the energy E counts: motion, servos (default) or all.
+    #[arg(long, default_value = "servos")]
+    energy_basis: EnergyBasis,
+    /// Physics rate, Hz.
+    #[arg(long, default_value_t = 200.0, allow_hyphen_values = true)]
+    physics_hz: f64,
+    /// Time limit, simulated s. Default: 60 s plus three times the path's calibrated time.
+    #[arg(long, allow_hyphen_values = true)]
+    timeout_s: Option<f64>,
+    /// The run stalls after this long without progress, simulated s.
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+    stall_s: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+}
+
+/// Parses `X,Y[,YAW]` (YAW in rad, or with a `deg`/`rad` suffix).
+fn parse_pose(flag: &str, text: &str) -> Result<([f64; 2], Option<f64>)> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    match parts.len() {
+        2 => Ok((parse_numbers::<2>(flag, text, "X,Y[,YAW] in m")?, None)),
+        3 => {
+            let xy = parse_numbers::<2>(flag, &parts[..2].join(","), "X,Y[,YAW] in m")?;
+            let yaw = parts[2];
+            let (number, degrees) = if let Some(n) = yaw.strip_suffix("deg") {
+                (n, true)
+            } else {
+                (yaw.strip_suffix("rad").unwrap_or(yaw), false)
+            };
+            let value = number
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .with_context(|| {
+                    format!("--{flag} `{text}`: yaw `{yaw}` is not a number (rad, or `90deg`)")
+                })?;
+            Ok((xy, Some(if degrees { value.to_radians() } else { value })))
+        }
+        _ => bail!("--{flag} `{text}`: expected X,Y or X,Y,YAW"),
+    }
+}
+
+/// Planner overrides for `planner` from `--set` (`PLANNER:KEY=VALUE` naming another planner is
+/// an error, since `antnav run` drives one).
+fn overrides(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for item in set {
+        let (target, kv) = match item.split_once(':') {
+            Some((p, kv)) if !p.contains('=') => (Some(p), kv),
+            _ => (None, item.as_str()),
+        };
+        if let Some(t) = target
+            && t != planner
+        {
+            bail!("--set `{item}` names planner `{t}`, but the run uses `{planner}`");
+        }
+        let Some((k, v)) = kv.split_once('=') else {
+            bail!("--set `{item}`: expected [PLANNER:]KEY=VALUE");
+        };
+        out.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    Ok(out)
+}
+
+/// Runs `antnav run`.
+pub fn run(args: &RunArgs) -> Result<ExitCode> {
+    let (world_path, start, goal) = match (&args.pairs, &args.pair) {
+        (Some(file), Some(name)) => {
+            let pairs = PairsFile::from_file(file)?;
+            let pair = pairs
+                .pairs
+                .iter()
+                .find(|p| &p.name == name)
+                .with_context(|| {
+                    format!(
+                        "--pair `{name}` is not in {} (it has: {})",
+                        file.display(),
+                        pairs
+                            .pairs
+                            .iter()
+                            .map(|p| p.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })?;
+            let world = args
+                .world
+                .clone()
+                .or(pairs.world.clone())
+                .with_context(|| format!("{} names no world: give --world", file.display()))?;
+            (
+                world,
+                (pair.start_m, pair.start_yaw_rad),
+                (pair.goal_m, pair.goal_yaw_rad),
+            )
+        }
+        _ => {
+            let world = args.world.clone().context("--world is required")?;
+            let start = parse_pose("start", args.start.as_deref().unwrap_or_default())?;
+            let goal = parse_pose("goal", args.goal.as_deref().unwrap_or_default())?;
+            (world, start, goal)
+        }
+    };
+    let world = load_world(&world_path, args.cell_size_m)?;
+    let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    let mut spec = RunSpec::new(world, robot, start.0, goal.0, &args.planner);
+    spec.start_yaw_rad = start.1;
+    spec.goal_yaw_rad = goal.1;
+    spec.seed = args.seed;
+    spec.overrides = overrides(&args.planner, &args.set)?;
+    for item in &args.tracker {
+        let Some((k, v)) = item.split_once('=') else {
+            bail!("--tracker `{item}`: expected NAME=VALUE");
+        };
+        // Checked here so the error names the flag; applied after the robot's limits are known.
+        antnav_track::TrackerParams::default()
+            .set(k.trim(), v.trim())
+            .with_context(|| format!("--tracker `{item}`"))?;
+        spec.tracker_overrides
+            .push((k.trim().to_string(), v.trim().to_string()));
+    }
+    spec.post = args.smooth;
+    spec.diagonal = args.diagonal;
+    spec.inflation_radius_m = args.inflate_m;
+    spec.energy_basis = args.energy_basis;
+    spec.sim.physics_hz = args.physics_hz;
+    spec.timeout_s = args.timeout_s;
+    spec.stall_time_s = args.stall_s;
+    let output = antnav_scenario::run(&spec, &mut NoopRunObserver)
+        .with_context(|| format!("antnav run on {}", world_path.display()))?;
+    match args.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
+        Format::Text => print_text(&spec, &world_path, &output),
+    }
+    Ok(if output.result.outcome == Outcome::Reached {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn opt(v: Option<f64>, digits: usize, unit: &str) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$} {unit}"))
+}
+
+/// The text report.
+fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
+    let r = &out.result;
+    let yaw = |y: Option<f64>| y.map_or("any".to_string(), |y| format!("{:.1}°", y.to_degrees()));
+    println!(
+        "world {} ({}), robot {}, planner {} (seed {}, {}), post-processing {}",
+        world_path.display(),
+        spec.world.name,
+        spec.robot.name,
+        spec.planner,
+        spec.seed,
+        spec.diagonal,
+        spec.post
+    );
+    println!(
+        "start ({:.3}, {:.3}) m heading {:.1}°  ->  goal ({:.3}, {:.3}) m heading {}",
+        out.start.translation.x,
+        out.start.translation.y,
+        out.start.rotation.angle().to_degrees(),
+        spec.goal_m[0],
+        spec.goal_m[1],
+        yaw(spec.goal_yaw_rad)
+    );
+    println!(
+        "inflation {:.3} m; tracker limits {:.4} m/s, {:.3} rad/s (what the motors reach)",
+        out.inflation_radius_m, out.limits.max_linear_vel_mps, out.limits.max_angular_vel_radps
+    );
+    println!("outcome          {} ({})", r.outcome, out.detail);
+    if let Some(p) = &out.processed {
+        println!(
+            "planned          {} cells, {:.3} m, {} turns; after {}: {:.3} m, {} turns, min clearance {:.3} m",
+            out.planned_world_m.len(),
+            p.before.length_m,
+            p.before.turns,
+            p.mode,
+            p.after.length_m,
+            p.after.turns,
+            p.after.min_clearance_m
+        );
+    }
+    println!(
+        "executed         {:.3} m, {} turns, min footprint clearance {:.3} m, {} contact steps",
+        r.executed_length_m, r.turns_executed, r.min_clearance_m, r.contacts
+    );
+    println!(
+        "cross-track      mean {}, rms {}, max {}",
+        opt(r.cross_track_mean_m, 4, "m"),
+        opt(r.cross_track_rms_m, 4, "m"),
+        opt(r.cross_track_max_m, 4, "m")
+    );
+    println!(
+        "time             travel {:.2} s, turning in place {:.2} s (|v| < {} m/s, |ω| > {} rad/s)",
+        r.travel_time_s,
+        r.rotation_time_s,
+        spec.rotation.max_linear_mps,
+        spec.rotation.min_angular_radps
+    );
+    println!(
+        "energy ({})  measured {:.3} J (translating {:.3} J, turning in place {:.3} J); motion {:.3} J, servo standby {:.3} J, other electronics {:.3} J",
+        spec.energy_basis,
+        r.energy_j,
+        r.energy_translate_j,
+        r.energy_rotate_j,
+        r.energy_motion_j,
+        r.energy_standby_j,
+        r.energy_baseline_j
+    );
+    println!(
+        "                 analytic (Eq. 24-28, calibrated) {}",
+        opt(r.e_analytic_j, 3, "J")
+    );
+    println!(
+        "objective R      analytic {}, measured {} (Eq. 31, weights h_L {}, h_S {}, h_E {}, h_T {})",
+        opt(r.r_analytic, 4, ""),
+        opt(r.r_measured, 4, ""),
+        spec.weights.h_length,
+        spec.weights.h_safety,
+        spec.weights.h_energy,
+        spec.weights.h_time
+    );
+    println!(
+        "compute          planning {:.4} s, post-processing {:.4} s, tracking + simulation {:.4} s ({:.0}x real time)",
+        r.planning_time_s,
+        out.stages.post_processing_s,
+        r.sim_wall_time_s,
+        if r.sim_wall_time_s > 0.0 {
+            r.travel_time_s / r.sim_wall_time_s
+        } else {
+            0.0
+        }
+    );
+}
