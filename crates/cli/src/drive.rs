@@ -8,7 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use antnav_sim::{DriveCommand, Sim, SimConfig, SimObserver, SimStep, TrajectorySummary};
+use antnav_sim::{
+    DriveCommand, EnergyScope, Sim, SimConfig, SimObserver, SimStep, TrajectorySummary,
+};
 use antnav_world::World;
 use anyhow::{Context, Result, bail};
 use nalgebra::{Isometry2, Vector2};
@@ -57,6 +59,31 @@ pub struct DriveArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    /// Which energy parts `energy_scored_j` adds up: `motion` (the servos above standby, what the
+    /// path changes; default), `servos` (motion + standby) or `robot` (+ the other electronics).
+    #[arg(long, value_enum, default_value = "motion")]
+    energy_scope: Scope,
+}
+
+/// `--energy-scope` values (see [`EnergyScope`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Scope {
+    /// The servos' draw above standby.
+    Motion,
+    /// Both servos, motion + standby.
+    Servos,
+    /// Servos and the other electronics.
+    Robot,
+}
+
+impl From<Scope> for EnergyScope {
+    fn from(scope: Scope) -> Self {
+        match scope {
+            Scope::Motion => EnergyScope::Motion,
+            Scope::Servos => EnergyScope::Servos,
+            Scope::Robot => EnergyScope::Robot,
+        }
+    }
 }
 
 /// Parses `--for`: a positive, finite number of seconds.
@@ -158,6 +185,8 @@ struct Report {
     world: String,
     robot: String,
     physics_hz: f64,
+    energy_scope: EnergyScope,
+    baseline: antnav_robot::Electronics,
     start: Isometry2<f64>,
     collector: Collector,
     last: Option<SimStep>,
@@ -229,6 +258,8 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
         world: display_name(&args.world),
         robot: display_name(&args.robot),
         physics_hz: args.physics_hz,
+        energy_scope: args.energy_scope.into(),
+        baseline: model.electronics.clone(),
         start,
         collector,
         last,
@@ -273,6 +304,19 @@ fn to_json(report: &Report) -> serde_json::Value {
         "energy_j": s.energy_j,
         "mean_power_w": s.mean_power_w(),
         "max_power_w": s.max_power_w,
+        "energy_motion_j": s.energy_motion_j,
+        "energy_standby_j": s.energy_standby_j,
+        "energy_baseline_j": s.energy_baseline_j,
+        "energy_scope": report.energy_scope.name(),
+        "energy_scored_j": s.energy_in_j(report.energy_scope),
+        "peak_power_w": s.peak_power_w,
+        "peak_power_window_s": s.peak_power_window_s,
+        "peak_winding_current_a": s.peak_winding_current_a,
+        "baseline_parts": report.baseline.parts.iter().map(|p| json!({
+            "name": p.name,
+            "power_w": p.power_w,
+            "source": p.source,
+        })).collect::<Vec<_>>(),
     })
 }
 
@@ -306,10 +350,24 @@ fn print_text(report: &Report) {
         ),
     }
     println!(
-        "energy {:.3} J  mean power {:.3} W  max power {:.3} W",
+        "energy {:.3} J  mean power {:.3} W  max power {:.3} W (one step)",
         s.energy_j,
         s.mean_power_w(),
         s.max_power_w
+    );
+    println!(
+        "energy parts: motion {:.3} J  standby {:.3} J  baseline {:.3} J; scored ({}) {:.3} J",
+        s.energy_motion_j,
+        s.energy_standby_j,
+        s.energy_baseline_j,
+        report.energy_scope.name(),
+        s.energy_in_j(report.energy_scope)
+    );
+    println!(
+        "peak power {:.3} W over {:.0} ms  peak winding current {:.3} A",
+        s.peak_power_w,
+        s.peak_power_window_s * 1000.0,
+        s.peak_winding_current_a
     );
 }
 
@@ -416,6 +474,7 @@ mod tests {
             start: start.map(str::to_owned),
             physics_hz: 200.0,
             format: Format::Json,
+            energy_scope: Scope::Motion,
         }
     }
 
@@ -440,6 +499,26 @@ mod tests {
         );
         assert_eq!(json["contact_steps"], 0);
         assert!(json["energy_j"].as_f64().unwrap_or(0.0) > 2.0 * 1.1544);
+        // The parts: standby 2 servos x 11.1 V x 0.052 A for 2 s; baseline the sidecar's
+        // 2.0 + 1.2 + 0.5 W for 2 s; motion the rest of the servos' energy.
+        let part = |key: &str| json[key].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            (part("energy_standby_j") - 2.0 * 11.1 * 0.052 * 2.0).abs() < 1e-9,
+            "{json}"
+        );
+        assert!(
+            (part("energy_baseline_j") - 3.7 * 2.0).abs() < 1e-9,
+            "{json}"
+        );
+        assert!(
+            (part("energy_motion_j") + part("energy_standby_j") - part("energy_j")).abs() < 1e-9,
+            "{json}"
+        );
+        assert!(part("energy_motion_j") > 0.0, "{json}");
+        assert_eq!(json["energy_scope"], "motion");
+        assert_eq!(part("energy_scored_j"), part("energy_motion_j"));
+        assert_eq!(part("peak_power_window_s"), 0.010);
+        assert_eq!(json["baseline_parts"].as_array().map(Vec::len), Some(3));
     }
 
     #[test]

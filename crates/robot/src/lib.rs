@@ -7,14 +7,16 @@
 //!
 //! Invariant: only this crate depends on urdf-rs; it reads files only in [`load`].
 
+mod electronics;
 mod error;
 mod hull;
 pub mod load;
 mod model;
 mod motor;
 
+pub use electronics::{BaselineLoad, Electronics};
 pub use error::RobotError;
-pub use load::{load_motor_constants, load_urdf_file, motor_sidecar_path};
+pub use load::{load_electronics, load_motor_constants, load_urdf_file, motor_sidecar_path};
 pub use model::{
     DiffDriveModel, Footprint, LEFT_WHEEL_JOINT, RIGHT_WHEEL_JOINT, Wheel, WheelLimits, WheelSpeeds,
 };

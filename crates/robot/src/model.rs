@@ -8,6 +8,7 @@ use std::collections::{BTreeMap, VecDeque};
 use nalgebra::{Isometry3, Matrix3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::RobotError;
+use crate::electronics::Electronics;
 use crate::hull::{contains, convex_hull, distance_to_segment};
 use crate::motor::{DcMotor, MotorConstants};
 
@@ -105,6 +106,9 @@ pub struct DiffDriveModel {
     pub wheel_limits: WheelLimits,
     /// Motor constants (from the sidecar).
     pub motor: MotorConstants,
+    /// The other electronics' baseline power (from the sidecar's `[[electronics]]`; empty when
+    /// the model is built from URDF text alone).
+    pub electronics: Electronics,
 }
 
 impl DiffDriveModel {
@@ -277,6 +281,7 @@ impl DiffDriveModel {
             casters_base_m,
             wheel_limits,
             motor,
+            electronics: Electronics::default(),
         })
     }
 

@@ -24,5 +24,6 @@ pub use config::SimConfig;
 pub use error::SimError;
 pub use sim::{DriveCommand, Sim};
 pub use telemetry::{
-    Contact, NoopSimObserver, SimObserver, SimStep, TrajectorySummary, Twist, WheelTelemetry,
+    Contact, EnergyScope, NoopSimObserver, PEAK_POWER_WINDOW_S, SimObserver, SimStep,
+    TrajectorySummary, Twist, WheelTelemetry,
 };

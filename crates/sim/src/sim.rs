@@ -24,8 +24,11 @@
 //! skips rapier's fixed per-step cost where it has nothing to do; a test checks the two paths
 //! agree.
 //!
-//! Power: each servo draws `U·I_standby + max(0, V·i)` (no regeneration into the supply); the
-//! robot's other electronics are not modelled. Energy is the sum of power × dt over the steps.
+//! Power: each servo draws `U·I_standby + max(0, V·i)` (no regeneration into the supply). It is
+//! reported in three parts: motion (the servos' draw above standby, what the path changes),
+//! standby (`2·U·I_standby`), and the baseline of the robot's other electronics (the model's
+//! [`antnav_robot::Electronics`], constant, not part of `power_w`). Energy is the sum of
+//! power × dt over the steps, per part.
 
 use antnav_robot::{DcMotor, DiffDriveModel, WheelSpeeds};
 use antnav_world::World;
@@ -124,6 +127,13 @@ pub struct Sim {
     clearance: Clearance,
     step_index: u64,
     energy_j: f64,
+    /// Both servos' standby power, W.
+    power_standby_w: f64,
+    /// The other electronics' power, W.
+    power_baseline_w: f64,
+    energy_motion_j: f64,
+    energy_standby_j: f64,
+    energy_baseline_j: f64,
 }
 
 /// The robot body's planar state, world frame, f64.
@@ -353,6 +363,11 @@ impl Sim {
             clearance,
             step_index: 0,
             energy_j: 0.0,
+            power_standby_w: 2.0 * motor.supply_voltage_v * motor.standby_current_a,
+            power_baseline_w: model.electronics.total_power_w(),
+            energy_motion_j: 0.0,
+            energy_standby_j: 0.0,
+            energy_baseline_j: 0.0,
         })
     }
 
@@ -381,9 +396,24 @@ impl Sim {
         self.step_index as f64 * self.dt_s
     }
 
-    /// Energy drawn so far, J.
+    /// Energy drawn by the servos so far (motion + standby), J.
     pub fn energy_j(&self) -> f64 {
         self.energy_j
+    }
+
+    /// The servos' energy above standby so far, J.
+    pub fn energy_motion_j(&self) -> f64 {
+        self.energy_motion_j
+    }
+
+    /// Both servos' standby power, W (`2 · U · I_standby`).
+    pub fn power_standby_w(&self) -> f64 {
+        self.power_standby_w
+    }
+
+    /// The other electronics' baseline power, W (the model's [`antnav_robot::Electronics`]).
+    pub fn power_baseline_w(&self) -> f64 {
+        self.power_baseline_w
     }
 
     /// The robot's current pose.
@@ -500,7 +530,11 @@ impl Sim {
             wheel.slip_m_s = ground.x - r_w * wheel.speed_rad_s;
         }
         let power_w = wheels[0].power_w + wheels[1].power_w;
+        let power_motion_w = power_w - self.power_standby_w;
         self.energy_j += power_w * dt;
+        self.energy_motion_j += power_motion_w * dt;
+        self.energy_standby_j += self.power_standby_w * dt;
+        self.energy_baseline_j += self.power_baseline_w * dt;
         SimStep {
             index: self.step_index,
             time_s: self.time_s(),
@@ -514,6 +548,12 @@ impl Sim {
             wheels,
             power_w,
             energy_j: self.energy_j,
+            power_motion_w,
+            power_standby_w: self.power_standby_w,
+            power_baseline_w: self.power_baseline_w,
+            energy_motion_j: self.energy_motion_j,
+            energy_standby_j: self.energy_standby_j,
+            energy_baseline_j: self.energy_baseline_j,
             contacts: if through_rapier {
                 self.contacts()
             } else {

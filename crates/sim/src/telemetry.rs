@@ -1,6 +1,13 @@
 //! What the simulator reports each step, the observer that receives it, and a run summary.
 
+use std::collections::VecDeque;
+
 use nalgebra::{Isometry2, Point2, Vector2};
+
+/// The window [`TrajectorySummary::peak_power_w`] averages over, s (one step when the step is
+/// longer). 10 ms: long enough that the peak does not depend on the physics rate at 100 Hz and
+/// above, short enough to show a start or a stop.
+pub const PEAK_POWER_WINDOW_S: f64 = 0.010;
 
 /// The robot's velocity at the base origin, in the robot frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -68,10 +75,25 @@ pub struct SimStep {
     pub twist: Twist,
     /// Left and right wheel.
     pub wheels: [WheelTelemetry; 2],
-    /// Electrical power of both servos over the step, standby included, W.
+    /// Electrical power of both servos over the step, standby included, W
+    /// (`power_motion_w + power_standby_w`).
     pub power_w: f64,
     /// Energy drawn since the start: the sum of `power_w · dt_s` over the steps so far, J.
     pub energy_j: f64,
+    /// The servos' draw above their standby, W: what the path changes (motor, gear and tyre
+    /// losses, mechanical work).
+    pub power_motion_w: f64,
+    /// The servos' standby draw, W (`2 · U · I_standby`, constant).
+    pub power_standby_w: f64,
+    /// The robot's other electronics (board, computer, lidar; the sidecar's `[[electronics]]`
+    /// parts, each with its source), W, constant. Not part of `power_w`.
+    pub power_baseline_w: f64,
+    /// Cumulative `power_motion_w · dt_s` since the start, J.
+    pub energy_motion_j: f64,
+    /// Cumulative `power_standby_w · dt_s` since the start, J.
+    pub energy_standby_j: f64,
+    /// Cumulative `power_baseline_w · dt_s` since the start, J.
+    pub energy_baseline_j: f64,
     /// Contacts with obstacles at the end of the step.
     pub contacts: Vec<Contact>,
 }
@@ -129,10 +151,54 @@ pub struct TrajectorySummary {
     pub contact_steps: u64,
     /// Obstacles touched, sorted, each once.
     pub obstacles_touched: Vec<usize>,
-    /// Energy drawn, J.
+    /// Energy drawn by the servos (motion + standby), J.
     pub energy_j: f64,
-    /// Largest power over a step, W.
+    /// Largest servo power (motion + standby) over a single step, W: its window is the step, so it
+    /// depends on the physics rate; see [`TrajectorySummary::peak_power_w`].
     pub max_power_w: f64,
+    /// The servos' energy above standby, J (see [`SimStep::power_motion_w`]).
+    pub energy_motion_j: f64,
+    /// The servos' standby energy, J.
+    pub energy_standby_j: f64,
+    /// The other electronics' energy, J (not in `energy_j`).
+    pub energy_baseline_j: f64,
+    /// Largest servo power (motion + standby) averaged over a trailing window of
+    /// `peak_power_window_s` (whole steps: [`PEAK_POWER_WINDOW_S`] = 10 ms, or one step when the
+    /// step is longer), W.
+    pub peak_power_w: f64,
+    /// The window of `peak_power_w`, s.
+    pub peak_power_window_s: f64,
+    /// Largest |winding current| of one servo over a step, A (the servo's supply current is
+    /// this plus its standby current; compare with the stall current less standby).
+    pub peak_winding_current_a: f64,
+    /// The last steps' servo energies, for the windowed peak.
+    window_j: VecDeque<f64>,
+}
+
+/// Which parts of the measured energy a path is scored with (the measured replacement of the
+/// paper's analytic E, Eq. 24-28).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EnergyScope {
+    /// The servos' draw above standby only (default): what the path changes. Standby and
+    /// baseline grow with the duration alone, so scoring with them minimises time rather than
+    /// energy spent on motion, and the paper's E (motion work) has no such term.
+    #[default]
+    Motion,
+    /// Both servos' full draw, motion + standby.
+    Servos,
+    /// Everything the battery supplies: motion + standby + baseline.
+    Robot,
+}
+
+impl EnergyScope {
+    /// The scope's name as the CLI spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Motion => "motion",
+            Self::Servos => "servos",
+            Self::Robot => "robot",
+        }
+    }
 }
 
 impl TrajectorySummary {
@@ -153,7 +219,18 @@ impl TrajectorySummary {
         }
     }
 
-    /// Mean power: energy over duration, W.
+    /// The energy in `scope`, J.
+    pub fn energy_in_j(&self, scope: EnergyScope) -> f64 {
+        match scope {
+            EnergyScope::Motion => self.energy_motion_j,
+            EnergyScope::Servos => self.energy_motion_j + self.energy_standby_j,
+            EnergyScope::Robot => {
+                self.energy_motion_j + self.energy_standby_j + self.energy_baseline_j
+            }
+        }
+    }
+
+    /// Mean power of the servos: energy over duration, W.
     pub fn mean_power_w(&self) -> f64 {
         if self.duration_s > 0.0 {
             self.energy_j / self.duration_s
@@ -179,6 +256,23 @@ impl SimObserver for TrajectorySummary {
         self.max_speed_m_s = self.max_speed_m_s.max(step.twist.forward_m_s.abs());
         self.max_power_w = self.max_power_w.max(step.power_w);
         self.energy_j = step.energy_j;
+        self.energy_motion_j = step.energy_motion_j;
+        self.energy_standby_j = step.energy_standby_j;
+        self.energy_baseline_j = step.energy_baseline_j;
+        let window_steps = ((PEAK_POWER_WINDOW_S / step.dt_s).round() as usize).max(1);
+        self.window_j.push_back(step.power_w * step.dt_s);
+        while self.window_j.len() > window_steps {
+            self.window_j.pop_front();
+        }
+        let window_s = self.window_j.len() as f64 * step.dt_s;
+        let window_power_w = self.window_j.iter().sum::<f64>() / window_s;
+        if window_power_w > self.peak_power_w {
+            self.peak_power_w = window_power_w;
+        }
+        self.peak_power_window_s = window_steps as f64 * step.dt_s;
+        for wheel in &step.wheels {
+            self.peak_winding_current_a = self.peak_winding_current_a.max(wheel.current_a.abs());
+        }
         if !step.contacts.is_empty() {
             self.contact_steps += 1;
             for c in &step.contacts {

@@ -232,9 +232,17 @@ fn standing_still_draws_the_standby_power_only() {
     let steps = record(&mut sim, 2.0, |_| DriveCommand::STOP);
     for s in &steps {
         assert_eq!(s.power_w, 2.0 * 11.1 * 0.052);
+        assert_eq!(s.power_standby_w, 2.0 * 11.1 * 0.052);
+        assert_eq!(s.power_motion_w, 0.0);
+        // The sidecar's other electronics: 2.0 + 1.2 + 0.5 W.
+        assert!((s.power_baseline_w - 3.7).abs() < 1e-12);
         assert_eq!(s.wheels[0].current_a, 0.0);
         assert_eq!(s.speed_m_s(), 0.0);
     }
+    let last = &steps[steps.len() - 1];
+    assert_eq!(last.energy_motion_j, 0.0);
+    assert!((last.energy_standby_j - 2.0 * 2.0 * 11.1 * 0.052).abs() < 1e-9);
+    assert!((last.energy_baseline_j - 2.0 * 3.7).abs() < 1e-9);
 }
 
 /// At constant 0.2 m/s (0.1966 m/s reached) the power settles at 1.2079 W (standby 1.1544 W plus
