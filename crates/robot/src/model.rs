@@ -300,6 +300,18 @@ impl DiffDriveModel {
         2.0 * self.max_linear_speed_m_s() / self.wheel_separation_m
     }
 
+    /// The forward acceleration limit of the drivetrain: both wheels at the servo's profile
+    /// acceleration, `r·α_profile`, m/s².
+    pub fn max_linear_accel_mps2(&self) -> f64 {
+        self.wheel_radius_m * self.motor.profile_acceleration_rad_s2
+    }
+
+    /// The yaw acceleration limit of the drivetrain: the wheels at the profile acceleration in
+    /// opposite directions, `2·r·α_profile / separation`, rad/s².
+    pub fn max_angular_accel_radps2(&self) -> f64 {
+        2.0 * self.max_linear_accel_mps2() / self.wheel_separation_m
+    }
+
     /// Wheel speeds for a unicycle command (forward speed `v_m_s`, yaw rate `omega_rad_s`),
     /// scaled down together (keeping the curvature) when either wheel would exceed its limit.
     /// Non-finite inputs give zero speeds.

@@ -1,23 +1,69 @@
 //! Motor constants (from the sidecar file) and the DC gear-motor model built from them.
 //!
-//! The model is the textbook permanent-magnet DC motor with the inductance neglected (its
-//! electrical time constant is far below the 5 ms physics step), referred to the gearbox output:
+//! The model is the permanent-magnet DC motor with the inductance neglected (its electrical time
+//! constant is far below the physics step), referred to the gearbox output, with the gear
+//! train's friction:
 //!
-//! - current `i = (V − k_e·ω) / R`,
-//! - output torque `τ = k_t·i`,
+//! - winding current `i = (V − k_e·ω) / R`,
+//! - output torque `τ = k_t·i − τ_c·sgn(ω) − b_v·ω` (Coulomb `τ_c` and viscous `b_v` gear
+//!   friction; at standstill the Coulomb part holds up to `τ_c` against the motor),
 //! - supply current `I = I_standby + max(0, V·i) / U`, electrical power `P = U·I`.
 //!
-//! Its three constants are fitted to the three published figures at the supply voltage `U`
-//! (stall torque `τ_s`, stall current `I_s`, no-load speed `ω_0`; standby current `I_0`):
+//! Its constants are fitted so the three published figures at the supply voltage `U` hold
+//! exactly (stall torque `τ_s`, stall current `I_s`, no-load speed `ω_0`; standby current `I_0`)
+//! for the assumed friction `τ_c`, `b_v`:
 //!
 //! - `R = U / (I_s − I_0)` (at stall the winding sees the whole supply),
-//! - `k_e = U / ω_0` (at no load the back-EMF balances the supply),
-//! - `k_t = τ_s / (I_s − I_0)`.
+//! - `k_t = (τ_s + τ_c) / (I_s − I_0)` (at stall the motor also overcomes the gear's Coulomb
+//!   friction),
+//! - `i_nl = (τ_c + b_v·ω_0) / k_t`, the no-load winding current (at 57 rpm the motor turns
+//!   the friction only),
+//! - `k_e = (U − R·i_nl) / ω_0`.
 //!
-//! For the XL430-W250-T at 11.1 V: `R = 8.894 Ω`, `k_e = 1.8596 V·s/rad`, `k_t = 1.1218 N·m/A`.
-//! `k_t < k_e`: the ratio `η = k_t / k_e = 0.603` lumps the gearbox and motor losses. The
-//! resulting torque-speed line is `τ = τ_s·(1 − ω/ω_0)` at full voltage, the published one.
-
+//! For the XL430-W250-T at 11.1 V with `τ_c = 0.05 N·m`, `b_v = 0.007 N·m·s/rad` (assumed, see
+//! below): `R = 8.894 Ω`, `k_t = 1.1619 N·m/A`, `i_nl = 0.0790 A` (6.3 % of the stall winding
+//! current), `k_e = 1.7419 V·s/rad`. The ratio `k_t / k_e = 0.667` lumps the load-dependent
+//! losses (gear mesh, brushes): the electrical power `V·i = R·i² + k_e·ω·i` splits into copper
+//! loss, the load-dependent loss `(k_e − k_t)·ω·i` and the mechanical power `k_t·i·ω` at the
+//! gear input, of which the gear friction takes `(τ_c + b_v·|ω|)·|ω|`.
+//!
+//! # Sources and sensitivity
+//!
+//! Published (ROBOTIS e-manual, XL430-W250-T): `U` 11.1 V, `τ_s` 1.4 N·m, `I_s` 1.3 A, 57 rpm,
+//! `I_0` 52 mA, gear 258.5:1. Assumed (no published figure): the gear friction split `τ_c`,
+//! `b_v` (chosen for a no-load current of a few percent of stall, as small gear motors draw),
+//! the rotor inertia, the tyre rolling resistance and caster coefficients (in `SimConfig`), and
+//! the profile acceleration.
+//!
+//! Sensitivity of the motion energy (servo draw above standby) of the standard stop-go-spin
+//! script (`antnav_sim`'s `tests/energy.rs`: 0.2 m/s for 3 s, stop 1 s, spin 2.0 rad/s for 2 s,
+//! stop 1 s, 0.1 m/s for 3 s, at 200 Hz) to each assumed constant at 0.5× and 1.5×, the others
+//! at their defaults:
+//!
+//! | assumed constant (default) | 0.5× | 1.5× |
+//! |---|---|---|
+//! | `gear_coulomb_friction_n_m` (0.05 N·m) | 8.686 J (−25.0 %) | 14.462 J (+24.8 %) |
+//! | `gear_viscous_friction_n_m_s_per_rad` (0.007) | 9.599 J (−17.2 %) | 13.579 J (+17.2 %) |
+//! | `rotor_inertia_kg_m2` (1e-7) | 10.901 J (−5.9 %) | 12.320 J (+6.3 %) |
+//! | `velocity_ki_v_per_rad` (46.4, ours) | 11.281 J (−2.7 %) | 11.643 J (+0.5 %) |
+//! | `profile_acceleration_rad_s2` (75) | 11.344 J (−2.1 %) | 11.689 J (+0.9 %) |
+//! | `caster_resistance_coeff` (0.05, `SimConfig`) | 11.419 J (−1.5 %) | 11.759 J (+1.5 %) |
+//! | `tyre_rolling_resistance_coeff` (0.01, `SimConfig`) | 11.521 J (−0.6 %) | 11.657 J (+0.6 %) |
+//! | `velocity_kp_v_per_rad_s` (1.43, ours) | 11.527 J (−0.5 %) | 11.585 J (−0.0 %) |
+//! | `servo_period_s` (1 ms, `SimConfig`) | 11.573 J (−0.1 %) | 11.597 J (+0.1 %) |
+//! | `tyre_friction_mu` (0.8, `SimConfig`) | 11.589 J (±0.0 %) | 11.589 J (±0.0 %) |
+//!
+//! Default: 11.589 J of motion energy beside 12.698 J of servo standby (1.1544 W × 11 s).
+//! Reproduce with `cargo run --release -p antnav-sim --example energy_report`.
+//!
+//! What to measure first on a real Burger: the gear friction, by far the largest sensitivity
+//! (±25 % and ±17 % of the motion energy for ±50 %). With the robot on blocks, log `Present Current` and
+//! `Present Velocity` at three or more steady wheel speeds: the no-load current against speed is
+//! a line `i = (τ_c + b_v·ω)/k_t` whose intercept gives `τ_c` and slope `b_v`. Next the rotor
+//! inertia, from a spin-up at a known voltage or a coast-down (the time constant is
+//! `J / (b + b_v)`), then the caster's resistance (the current while pushing the robot
+//! straight at constant speed, less the no-load current). The XL430's true loop period and the
+//! tyre's rolling resistance matter least.
 use crate::RobotError;
 
 /// The published constants of one wheel servo, all at the gearbox output shaft.
@@ -37,12 +83,19 @@ pub struct MotorConstants {
     pub standby_current_a: f64,
     /// Gear ratio (motor turns per output turn).
     pub gear_ratio: f64,
-    /// Rotor inertia at the motor shaft, kg·m².
+    /// Rotor inertia at the motor shaft, kg·m² (assumed).
     pub rotor_inertia_kg_m2: f64,
+    /// Coulomb friction of the gear train at the output shaft, N·m (assumed).
+    pub gear_coulomb_friction_n_m: f64,
+    /// Viscous friction of the gear train at the output shaft, N·m·s/rad (assumed).
+    pub gear_viscous_friction_n_m_s_per_rad: f64,
     /// Velocity-mode PI: proportional gain, V per rad/s of wheel-speed error.
     pub velocity_kp_v_per_rad_s: f64,
     /// Velocity-mode PI: integral gain, V per rad of integrated wheel-speed error.
     pub velocity_ki_v_per_rad: f64,
+    /// The velocity profile's acceleration: the servo's set point moves towards the goal speed
+    /// at most this fast, rad/s² at the output shaft (the XL430's Profile Acceleration).
+    pub profile_acceleration_rad_s2: f64,
 }
 
 impl MotorConstants {
@@ -58,8 +111,11 @@ impl MotorConstants {
             standby_current_a: 0.052,
             gear_ratio: 258.5,
             rotor_inertia_kg_m2: 1.0e-7,
+            gear_coulomb_friction_n_m: 0.05,
+            gear_viscous_friction_n_m_s_per_rad: 0.007,
             velocity_kp_v_per_rad_s: 1.43,
             velocity_ki_v_per_rad: 46.4,
+            profile_acceleration_rad_s2: 75.0,
         }
     }
 
@@ -67,7 +123,8 @@ impl MotorConstants {
     ///
     /// Expected fields: `[motor]` `model`, `supply_voltage_v`, `stall_torque_n_m`,
     /// `stall_current_a`, `no_load_speed_rad_s`, `standby_current_a`, `gear_ratio`,
-    /// `rotor_inertia_kg_m2`; `[velocity_controller]` `kp_v_per_rad_s`, `ki_v_per_rad`.
+    /// `rotor_inertia_kg_m2`, `gear_coulomb_friction_n_m`, `gear_viscous_friction_n_m_s_per_rad`;
+    /// `[velocity_controller]` `kp_v_per_rad_s`, `ki_v_per_rad`, `profile_acceleration_rad_s2`.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, RobotError> {
         let table: toml::Table =
             text.parse()
@@ -88,9 +145,15 @@ impl MotorConstants {
             standby_current_a: sidecar.non_negative("motor", "standby_current_a")?,
             gear_ratio: sidecar.positive("motor", "gear_ratio")?,
             rotor_inertia_kg_m2: sidecar.non_negative("motor", "rotor_inertia_kg_m2")?,
+            gear_coulomb_friction_n_m: sidecar
+                .non_negative("motor", "gear_coulomb_friction_n_m")?,
+            gear_viscous_friction_n_m_s_per_rad: sidecar
+                .non_negative("motor", "gear_viscous_friction_n_m_s_per_rad")?,
             velocity_kp_v_per_rad_s: sidecar
                 .non_negative("velocity_controller", "kp_v_per_rad_s")?,
             velocity_ki_v_per_rad: sidecar.non_negative("velocity_controller", "ki_v_per_rad")?,
+            profile_acceleration_rad_s2: sidecar
+                .positive("velocity_controller", "profile_acceleration_rad_s2")?,
         };
         if constants.stall_current_a <= constants.standby_current_a {
             return Err(RobotError::InvalidField {
@@ -99,6 +162,24 @@ impl MotorConstants {
                 message: format!(
                     "{} A is not above the standby current {} A",
                     constants.stall_current_a, constants.standby_current_a
+                ),
+            });
+        }
+        let friction_at_no_load_n_m = constants.gear_coulomb_friction_n_m
+            + constants.gear_viscous_friction_n_m_s_per_rad * constants.no_load_speed_rad_s;
+        let winding_stall_current_a = constants.stall_current_a - constants.standby_current_a;
+        let resistance_ohm = constants.supply_voltage_v / winding_stall_current_a;
+        let torque_constant = (constants.stall_torque_n_m + constants.gear_coulomb_friction_n_m)
+            / winding_stall_current_a;
+        if resistance_ohm * friction_at_no_load_n_m / torque_constant >= constants.supply_voltage_v
+        {
+            return Err(RobotError::InvalidField {
+                file: file.to_owned(),
+                field: "motor.gear_viscous_friction_n_m_s_per_rad".to_owned(),
+                message: format!(
+                    "with gear_coulomb_friction_n_m = {} the friction at no load ({friction_at_no_load_n_m} N m) \
+                     leaves no back-EMF: the no-load winding current would reach the stall current",
+                    constants.gear_coulomb_friction_n_m
                 ),
             });
         }
@@ -199,18 +280,36 @@ pub struct DcMotor {
     pub torque_constant_n_m_per_a: f64,
     /// Standby current of the electronics, A.
     pub standby_current_a: f64,
+    /// Coulomb gear friction at the output shaft, N·m.
+    pub coulomb_friction_n_m: f64,
+    /// Viscous gear friction at the output shaft, N·m·s/rad.
+    pub viscous_friction_n_m_s_per_rad: f64,
+    /// The largest winding current the drive lets flow: the published stall current less
+    /// standby, A.
+    pub max_winding_current_a: f64,
 }
 
 impl DcMotor {
-    /// Fits the model to the published figures.
+    /// Fits the model to the published figures and the assumed gear friction.
     pub fn from_constants(constants: &MotorConstants) -> Self {
         let winding_stall_current_a = constants.stall_current_a - constants.standby_current_a;
+        let resistance_ohm = constants.supply_voltage_v / winding_stall_current_a;
+        let torque_constant_n_m_per_a = (constants.stall_torque_n_m
+            + constants.gear_coulomb_friction_n_m)
+            / winding_stall_current_a;
+        let no_load_current_a = (constants.gear_coulomb_friction_n_m
+            + constants.gear_viscous_friction_n_m_s_per_rad * constants.no_load_speed_rad_s)
+            / torque_constant_n_m_per_a;
         Self {
             supply_voltage_v: constants.supply_voltage_v,
-            resistance_ohm: constants.supply_voltage_v / winding_stall_current_a,
-            back_emf_v_s_per_rad: constants.supply_voltage_v / constants.no_load_speed_rad_s,
-            torque_constant_n_m_per_a: constants.stall_torque_n_m / winding_stall_current_a,
+            resistance_ohm,
+            back_emf_v_s_per_rad: (constants.supply_voltage_v - resistance_ohm * no_load_current_a)
+                / constants.no_load_speed_rad_s,
+            torque_constant_n_m_per_a,
             standby_current_a: constants.standby_current_a,
+            coulomb_friction_n_m: constants.gear_coulomb_friction_n_m,
+            viscous_friction_n_m_s_per_rad: constants.gear_viscous_friction_n_m_s_per_rad,
+            max_winding_current_a: winding_stall_current_a,
         }
     }
 
@@ -219,9 +318,28 @@ impl DcMotor {
         (voltage_v - self.back_emf_v_s_per_rad * speed_rad_s) / self.resistance_ohm
     }
 
-    /// Output torque at terminal voltage `voltage_v` and output speed `speed_rad_s`, N·m.
-    pub fn torque_n_m(&self, voltage_v: f64, speed_rad_s: f64) -> f64 {
+    /// The motor's torque at the output shaft before gear friction, `k_t·i`, N·m.
+    pub fn motor_torque_n_m(&self, voltage_v: f64, speed_rad_s: f64) -> f64 {
         self.torque_constant_n_m_per_a * self.current_a(voltage_v, speed_rad_s)
+    }
+
+    /// The gear friction torque opposing rotation at `speed_rad_s`: `τ_c·sgn(ω) + b_v·ω`, N·m
+    /// (0 at standstill, where the Coulomb part is a reaction up to `τ_c`).
+    pub fn gear_friction_n_m(&self, speed_rad_s: f64) -> f64 {
+        let sign = if speed_rad_s > 0.0 {
+            1.0
+        } else if speed_rad_s < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.coulomb_friction_n_m * sign + self.viscous_friction_n_m_s_per_rad * speed_rad_s
+    }
+
+    /// Output torque at terminal voltage `voltage_v` and output speed `speed_rad_s` (turning),
+    /// net of gear friction, N·m.
+    pub fn torque_n_m(&self, voltage_v: f64, speed_rad_s: f64) -> f64 {
+        self.motor_torque_n_m(voltage_v, speed_rad_s) - self.gear_friction_n_m(speed_rad_s)
     }
 
     /// The back-EMF's damping of the output shaft, `k_t·k_e / R`, N·m·s/rad.
@@ -229,9 +347,20 @@ impl DcMotor {
         self.torque_constant_n_m_per_a * self.back_emf_v_s_per_rad / self.resistance_ohm
     }
 
-    /// The lumped gearbox and motor efficiency `k_t / k_e` (dimensionless).
+    /// All damping linear in speed: back-EMF plus viscous gear friction, N·m·s/rad.
+    pub fn damping_n_m_s_per_rad(&self) -> f64 {
+        self.back_emf_damping_n_m_s_per_rad() + self.viscous_friction_n_m_s_per_rad
+    }
+
+    /// The load-dependent efficiency `k_t / k_e` (dimensionless): the share of the back-EMF
+    /// power `k_e·ω·i` that reaches the gear train.
     pub fn efficiency(&self) -> f64 {
         self.torque_constant_n_m_per_a / self.back_emf_v_s_per_rad
+    }
+
+    /// The winding current at no load and full voltage: what turns the gear friction, A.
+    pub fn no_load_current_a(&self) -> f64 {
+        self.current_a(self.supply_voltage_v, self.full_voltage_speed_rad_s(0.0))
     }
 
     /// Electrical power drawn from the supply with the winding at `voltage_v` carrying
@@ -241,11 +370,23 @@ impl DcMotor {
         self.supply_voltage_v * self.standby_current_a + (voltage_v * current_a).max(0.0)
     }
 
-    /// The steady speed at full supply voltage against a load torque, rad/s: where the
-    /// torque-speed line `τ(ω) = k_t (U − k_e ω)/R` meets `load_n_m`.
+    /// The steady forward speed at full supply voltage against a load torque `load_n_m` at the
+    /// output (gear friction included), rad/s: where `k_t (U − k_e ω)/R = load + τ_c + b_v ω`.
     pub fn full_voltage_speed_rad_s(&self, load_n_m: f64) -> f64 {
-        (self.supply_voltage_v - load_n_m * self.resistance_ohm / self.torque_constant_n_m_per_a)
-            / self.back_emf_v_s_per_rad
+        let drive = self.torque_constant_n_m_per_a / self.resistance_ohm;
+        (drive * self.supply_voltage_v - load_n_m - self.coulomb_friction_n_m)
+            / self.damping_n_m_s_per_rad()
+    }
+
+    /// The steady winding current and voltage that hold output speed `speed_rad_s > 0` against
+    /// `load_n_m` (gear friction included): `i = (load + τ_c + b_v ω)/k_t`, `V = R·i + k_e·ω`.
+    pub fn steady_current_and_voltage(&self, load_n_m: f64, speed_rad_s: f64) -> (f64, f64) {
+        let current_a =
+            (load_n_m + self.gear_friction_n_m(speed_rad_s)) / self.torque_constant_n_m_per_a;
+        (
+            current_a,
+            self.resistance_ohm * current_a + self.back_emf_v_s_per_rad * speed_rad_s,
+        )
     }
 }
 
@@ -264,18 +405,29 @@ mod tests {
     #[test]
     fn fitted_constants_reproduce_the_datasheet() {
         let motor = DcMotor::from_constants(&MotorConstants::xl430_w250_t());
-        assert!((motor.resistance_ohm - 11.1 / 1.248).abs() < 1e-12);
-        assert!((motor.back_emf_v_s_per_rad - 11.1 / 5.969).abs() < 1e-12);
-        assert!((motor.torque_constant_n_m_per_a - 1.4 / 1.248).abs() < 1e-12);
-        // Stall: full torque and the published stall current (standby included).
-        assert!((motor.torque_n_m(11.1, 0.0) - 1.4).abs() < 1e-12);
+        // By hand: winding stall current 1.3 − 0.052 = 1.248 A; k_t = (1.4 + 0.05)/1.248;
+        // i_nl = (0.05 + 0.007·5.969)/k_t; k_e = (11.1 − R·i_nl)/5.969.
+        let r = 11.1 / 1.248;
+        let kt = 1.45 / 1.248;
+        let i_nl = (0.05 + 0.007 * 5.969) / kt;
+        let ke = (11.1 - r * i_nl) / 5.969;
+        assert!((motor.resistance_ohm - r).abs() < 1e-12);
+        assert!((motor.torque_constant_n_m_per_a - kt).abs() < 1e-12);
+        assert!((motor.back_emf_v_s_per_rad - ke).abs() < 1e-12);
+        assert!((i_nl - 0.07900).abs() < 1e-5 && (ke - 1.74190).abs() < 1e-5);
+        // Stall: the published output torque (the motor's 1.45 N m less the gear's Coulomb
+        // 0.05 N m held at standstill) and stall current (standby included).
+        assert!((motor.motor_torque_n_m(11.1, 0.0) - 0.05 - 1.4).abs() < 1e-12);
         assert!((motor.current_a(11.1, 0.0) + 0.052 - 1.3).abs() < 1e-12);
-        // No load: zero torque at 57 rpm.
+        // No load: zero output torque at 57 rpm, the no-load current turning the friction.
         assert!(motor.torque_n_m(11.1, 5.969).abs() < 1e-12);
-        // The published torque-speed line τ = 1.4 (1 − ω/5.97) at half speed.
-        assert!((motor.torque_n_m(11.1, 5.969 / 2.0) - 0.7).abs() < 1e-12);
-        assert!((motor.efficiency() - 0.6032).abs() < 1e-4);
-        assert!((motor.back_emf_damping_n_m_s_per_rad() - 0.23455).abs() < 1e-4);
+        assert!((motor.full_voltage_speed_rad_s(0.0) - 5.969).abs() < 1e-12);
+        assert!((motor.no_load_current_a() - i_nl).abs() < 1e-12);
+        assert!((motor.efficiency() - kt / ke).abs() < 1e-12);
+        assert!((motor.damping_n_m_s_per_rad() - (kt * ke / r + 0.007)).abs() < 1e-12);
+        let (i, v) = motor.steady_current_and_voltage(0.01, 3.0);
+        assert!((i - (0.01 + 0.05 + 0.021) / kt).abs() < 1e-12);
+        assert!((v - (r * i + ke * 3.0)).abs() < 1e-12);
     }
 
     #[test]

@@ -15,6 +15,15 @@ pub struct SimConfig {
     /// opposing the caster point's motion in any direction. Default 0.05 (a ball caster in a
     /// plastic socket; an assumption, no published figure).
     pub caster_resistance_coeff: f64,
+    /// Tyre rolling resistance coefficient: each rolling wheel is braked by a torque of this
+    /// times its normal load times the wheel radius (the tyre's hysteresis). Default 0.01, an
+    /// assumption: the order of solid rubber on a hard floor; no published figure for the
+    /// Burger's tyre.
+    pub tyre_rolling_resistance_coeff: f64,
+    /// The wheel servos' control period, s: each physics step runs the servos' velocity loop in
+    /// whole periods no longer than this, so the loop does not change with the physics rate.
+    /// Default 1 ms, assumed (ROBOTIS does not publish the XL430's loop rate).
+    pub servo_period_s: f64,
     /// Gravity for the normal loads, m/s². Default 9.81. The plane itself is simulated with zero
     /// gravity, top down.
     pub gravity_m_s2: f64,
@@ -34,6 +43,8 @@ impl Default for SimConfig {
             physics_hz: 200.0,
             tyre_friction_mu: 0.8,
             caster_resistance_coeff: 0.05,
+            tyre_rolling_resistance_coeff: 0.01,
+            servo_period_s: 1e-3,
             gravity_m_s2: 9.81,
             body_friction: 0.3,
             traction_iterations: 50,
@@ -71,6 +82,17 @@ impl SimConfig {
             self.caster_resistance_coeff.is_finite() && self.caster_resistance_coeff >= 0.0,
             "caster_resistance_coeff",
             self.caster_resistance_coeff,
+        )?;
+        check(
+            self.tyre_rolling_resistance_coeff.is_finite()
+                && self.tyre_rolling_resistance_coeff >= 0.0,
+            "tyre_rolling_resistance_coeff",
+            self.tyre_rolling_resistance_coeff,
+        )?;
+        check(
+            self.servo_period_s.is_finite() && self.servo_period_s > 0.0,
+            "servo_period_s",
+            self.servo_period_s,
         )?;
         check(
             self.gravity_m_s2.is_finite() && self.gravity_m_s2 > 0.0,

@@ -3,9 +3,12 @@
 //! [`Sim`] holds a rapier2d world (zero gravity, top down): the world's obstacles as static
 //! colliders from their true shapes, and the robot as one dynamic body with the model's mass,
 //! yaw inertia and footprint, CCD on. The wheels are force elements: each has a spin state and
-//! inertia (wheel link plus rotor reflected through the gear), a velocity PI loop setting the
-//! motor voltage within the supply, the DC motor model of `antnav-robot`, and a Coulomb friction
-//! contact bounded by μ·N; the caster adds a bounded resistance. [`Sim::step`] advances one fixed
+//! inertia (wheel link plus rotor reflected through the gear), a velocity profile and PI loop
+//! (its own 1 ms period, anti-windup by clamping to the voltage headroom) setting the motor
+//! voltage within the supply and the stall current, the DC motor model of `antnav-robot` with
+//! gear friction, tyre rolling resistance, and a Coulomb friction contact bounded by μ·N; the
+//! caster adds a bounded resistance. Power is reported in three parts (motion, servo standby,
+//! the other electronics' baseline); [`EnergyScope`] picks which score a path. [`Sim::step`] advances one fixed
 //! step and returns a [`SimStep`] (pose, twist, per-wheel ω, torque, current, voltage, power,
 //! energy, contacts); [`Sim::run`] drives a [`SimObserver`].
 //!

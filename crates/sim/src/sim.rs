@@ -2,19 +2,37 @@
 //! driven by wheel force elements.
 //!
 //! Each step (fixed `dt = 1 / physics_hz`):
-//! 1. the command becomes wheel-speed set points within the wheel speed limit (both wheels
-//!    scaled together, so the curvature is kept);
-//! 2. each servo's velocity PI loop sets its motor voltage within ±supply;
+//! 1. the command becomes wheel-speed goals within the wheel speed limit (both wheels scaled
+//!    together, so the curvature is kept);
+//! 2. each servo runs the step in whole control periods (`SimConfig::servo_period_s`, 1 ms):
+//!    its velocity profile ramps the set point at the profile acceleration, its PI loop sets
+//!    the motor voltage within the supply and the drive's current limit (the stall current),
+//!    and the wheel's spin is integrated under the voltage, the back-EMF, the gear friction, the
+//!    tyre's rolling resistance and the previous step's ground reaction;
 //! 3. the ground forces (wheel traction bounded by μ·N, caster resistance bounded by c·N) are
 //!    solved at the velocity level together with the wheels' spin (see [`crate::traction`]);
+//!    each wheel's end speed is corrected by the change of its ground force from the previous
+//!    step;
 //! 4. those forces are applied to the body at the contact points and rapier steps the body
 //!    against the static obstacles (CCD on, so nothing tunnels);
 //! 5. the wheel speeds, motor currents, torques and powers are updated and reported.
 //!
+//! Because the servos keep their own period, the loop and the energy it draws do not depend on
+//! the physics rate: the stop-go-spin script's motion energy is within 0.1 % of its 1000 Hz
+//! value from 20 Hz up, and within 0.6 % at 1 Hz (`tests/energy.rs`).
+//!
 //! Normal loads: the weight `m·g` is shared equally by the ground contacts — two wheels and
-//! each caster (a third each on the Burger, 3.276 N). A lever-rule split from the centre of mass
-//! would put ~5 % on the caster, but the published base inertial origin at the axle centre is a
-//! modelling convention, not a measured centre of mass, so the equal split is used.
+//! each caster (a third each on the Burger, 3.276 N), with no load transfer. A lever-rule
+//! split from the centre of mass would put ~5 % on the caster, and load transfer needs the
+//! centre of mass's height; but the published base inertial origin at the axle centre is a
+//! modelling convention, not a measured centre of mass, so neither is known. What the normal
+//! loads change is small: they bound the traction (μ·N, not reached below the profile
+//! acceleration of 2.475 m/s²) and set the caster's and tyres' resistance, whose ±50 % change
+//! the motion energy by ±1.5 % and ±0.6 %. Transfer at the profile's 2.475 m/s² with a centre
+//! of mass 5 cm high would move `m·a·h / 0.081 m` ≈ 1.5 N between caster and wheels for the
+//! ~0.1 s of a start or stop: under 0.1 % of the script's motion energy. The drivetrain's
+//! limits that matter are modelled instead: the profile acceleration
+//! ([`antnav_robot::DiffDriveModel::max_linear_accel_mps2`]) and the current limit.
 //!
 //! Open space: rapier is stepped whenever an obstacle's bounding box is within a margin of the
 //! robot's circumscribed circle (and always when [`SimConfig::always_step_rapier`] is set). Far
@@ -40,7 +58,7 @@ use rapier2d::prelude::{
 };
 
 use crate::obstacles::{collider_for, from_glam, to_glam};
-use crate::servo::{Servo, VelocityLoop};
+use crate::servo::{Servo, ServoStep, VelocityLoop};
 use crate::telemetry::{Contact, SimObserver, SimStep, Twist, WheelTelemetry};
 use crate::traction::{GroundContact, TractionSolver};
 use crate::{SimConfig, SimError};
@@ -126,6 +144,8 @@ pub struct Sim {
     rapier_current: bool,
     clearance: Clearance,
     step_index: u64,
+    /// Normal load on each drive wheel, N.
+    wheel_normal_load_n: f64,
     energy_j: f64,
     /// Both servos' standby power, W.
     power_standby_w: f64,
@@ -312,8 +332,7 @@ impl Sim {
         contacts_base_m.extend(model.casters_base_m.iter().copied());
         let normal_load_n = model.mass_kg * config.gravity_m_s2 / contacts_base_m.len() as f64;
         let r = model.wheel_radius_m;
-        let wheel_compliance =
-            r * r / (wheel_inertia_kg_m2 + dt_s * motor.back_emf_damping_n_m_s_per_rad());
+        let wheel_compliance = r * r / (wheel_inertia_kg_m2 + dt_s * motor.damping_n_m_s_per_rad());
         let ground_contacts = contacts_base_m
             .iter()
             .enumerate()
@@ -344,6 +363,7 @@ impl Sim {
                 kp_v_per_rad_s: model.motor.velocity_kp_v_per_rad_s,
                 ki_v_per_rad: model.motor.velocity_ki_v_per_rad,
                 limit_v: motor.supply_voltage_v,
+                profile_acceleration_rad_s2: model.motor.profile_acceleration_rad_s2,
             },
             config,
             model: model.clone(),
@@ -362,6 +382,7 @@ impl Sim {
             rapier_current: true,
             clearance,
             step_index: 0,
+            wheel_normal_load_n: normal_load_n,
             energy_j: 0.0,
             power_standby_w: 2.0 * motor.supply_voltage_v * motor.standby_current_a,
             power_baseline_w: model.electronics.total_power_w(),
@@ -455,24 +476,44 @@ impl Sim {
         let set_points = self.wheel_set_points(command);
         let commanded = [set_points.left_rad_s, set_points.right_rad_s];
 
-        // Servo loops and the wheels' free spin.
-        let mut voltage_v = [0.0; 2];
+        // Profiles, servo loops and the wheels' free spin (gear Coulomb friction and the tyre's
+        // rolling resistance act on the wheel's spin).
+        let rolling_n_m = self.config.tyre_rolling_resistance_coeff
+            * self.wheel_normal_load_n
+            * self.model.wheel_radius_m;
+        let coulomb_n_m = self.motor.coulomb_friction_n_m + rolling_n_m;
+        let gear_share = if coulomb_n_m > 0.0 {
+            self.motor.coulomb_friction_n_m / coulomb_n_m
+        } else {
+            0.0
+        };
+        // The ground's reaction on each wheel is taken from the previous step over the servo's
+        // control periods; the traction solve then corrects the end speed by the change of force
+        // (`ω' = ω_servo − c·r·(F − F_prev)`, c the wheel's compliance over the step).
+        let r_w = self.model.wheel_radius_m;
+        let compliance = dt / (self.wheel_inertia_kg_m2 + dt * self.motor.damping_n_m_s_per_rad());
+        let substeps = (dt / self.config.servo_period_s - 1e-9).ceil().max(1.0) as usize;
+        let previous_force_n = [self.forces_n[0].x, self.forces_n[1].x];
+        let mut servo_steps = [ServoStep::default(); 2];
         let mut free_speed = [0.0; 2];
         for k in 0..2 {
-            voltage_v[k] = self.servos[k].voltage(&self.gains, commanded[k], dt);
-            free_speed[k] = self.servos[k].free_speed_rad_s(
+            servo_steps[k] = self.servos[k].advance(
+                &self.gains,
                 &self.motor,
                 self.wheel_inertia_kg_m2,
-                voltage_v[k],
+                commanded[k],
+                -r_w * previous_force_n[k],
+                coulomb_n_m,
                 dt,
+                substeps,
             );
+            free_speed[k] = self.servos[k].speed_rad_s + compliance * r_w * previous_force_n[k];
         }
 
         // Body state in the robot frame.
         let (world_from_robot, com_velocity, yaw_rate) = self.body_state();
         let robot_from_world = world_from_robot.rotation.inverse();
         let v_com = robot_from_world * com_velocity;
-        let r_w = self.model.wheel_radius_m;
         for (k, p) in self.contacts_base_m.iter().enumerate() {
             let from_com = p - self.model.com_base_m;
             let ground = v_com + Vector2::new(-from_com.y, from_com.x) * yaw_rate;
@@ -486,19 +527,33 @@ impl Sim {
 
         // Wheels after the step.
         let mut wheels = [WheelTelemetry::default(); 2];
-        let compliance =
-            dt / (self.wheel_inertia_kg_m2 + dt * self.motor.back_emf_damping_n_m_s_per_rad());
+        let mut motion_power_w = [0.0; 2];
         for k in 0..2 {
             let speed = free_speed[k] - compliance * r_w * self.forces_n[k].x;
+            let correction_rad_s = speed - self.servos[k].speed_rad_s;
             self.servos[k].speed_rad_s = speed;
-            let current_a = self.motor.current_a(voltage_v[k], speed);
+            let st = &servo_steps[k];
+            // The correction grows linearly over the step: it shifts the mean speed by half of
+            // it and the drawn energy by −(k_e/R)·Δω·Σ V·h·(t/dt).
+            let emf_per_ohm = self.motor.back_emf_v_s_per_rad / self.motor.resistance_ohm;
+            let motion_energy_j = (st.motion_energy_j
+                - emf_per_ohm * correction_rad_s * st.ramp_voltage_time_v_s)
+                .max(0.0);
+            motion_power_w[k] = motion_energy_j / dt;
+            let mean_speed = st.speed_time_rad / dt + 0.5 * correction_rad_s;
+            let current_a = st.current_time_a_s / dt - emf_per_ohm * 0.5 * correction_rad_s;
             wheels[k] = WheelTelemetry {
                 commanded_rad_s: commanded[k],
+                set_point_rad_s: st.set_point_rad_s,
                 speed_rad_s: speed,
-                voltage_v: voltage_v[k],
+                voltage_v: st.voltage_time_v_s / dt,
                 current_a,
-                torque_n_m: self.motor.torque_constant_n_m_per_a * current_a,
-                power_w: self.motor.supply_power_w(voltage_v[k], current_a),
+                peak_current_a: st.peak_current_a.max(current_a.abs()),
+                torque_n_m: self.motor.torque_constant_n_m_per_a * current_a
+                    - self.motor.viscous_friction_n_m_s_per_rad * mean_speed
+                    - gear_share * st.coulomb_time_n_m_s / dt,
+                power_w: self.motor.supply_voltage_v * self.motor.standby_current_a
+                    + motion_power_w[k],
                 traction_force_n: self.forces_n[k].x,
                 lateral_force_n: self.forces_n[k].y,
                 slip_m_s: 0.0,

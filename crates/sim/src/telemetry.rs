@@ -25,13 +25,17 @@ pub struct Twist {
 pub struct WheelTelemetry {
     /// Commanded wheel speed (after the speed limit), rad/s.
     pub commanded_rad_s: f64,
+    /// The servo's profiled set point (the command reached at the profile acceleration), rad/s.
+    pub set_point_rad_s: f64,
     /// Wheel speed at the end of the step, rad/s.
     pub speed_rad_s: f64,
     /// Motor terminal voltage set by the velocity loop (within ±supply), V.
     pub voltage_v: f64,
-    /// Winding current, A (signed).
+    /// Winding current, A (signed): its mean over the step (the speed averaged over the step).
     pub current_a: f64,
-    /// Motor output torque, N·m (signed).
+    /// The largest |winding current| over the step's servo control periods, A.
+    pub peak_current_a: f64,
+    /// Torque at the servo's output shaft, net of gear friction, N·m (signed).
     pub torque_n_m: f64,
     /// Electrical power drawn from the supply by this servo, standby included, W.
     pub power_w: f64,
@@ -168,8 +172,8 @@ pub struct TrajectorySummary {
     pub peak_power_w: f64,
     /// The window of `peak_power_w`, s.
     pub peak_power_window_s: f64,
-    /// Largest |winding current| of one servo over a step, A (the servo's supply current is
-    /// this plus its standby current; compare with the stall current less standby).
+    /// Largest |winding current| of one servo in a servo control period, A (the servo's supply
+    /// current is this plus its standby current; compare with the stall current less standby).
     pub peak_winding_current_a: f64,
     /// The last steps' servo energies, for the windowed peak.
     window_j: VecDeque<f64>,
@@ -271,7 +275,7 @@ impl SimObserver for TrajectorySummary {
         }
         self.peak_power_window_s = window_steps as f64 * step.dt_s;
         for wheel in &step.wheels {
-            self.peak_winding_current_a = self.peak_winding_current_a.max(wheel.current_a.abs());
+            self.peak_winding_current_a = self.peak_winding_current_a.max(wheel.peak_current_a);
         }
         if !step.contacts.is_empty() {
             self.contact_steps += 1;

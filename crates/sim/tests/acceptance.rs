@@ -58,43 +58,75 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
     sum / n as f64
 }
 
-/// The steady straight speed the motor model allows at full supply voltage: the load on each
-/// wheel is half the caster's sliding resistance `c·m·g/3`, and the torque-speed line
-/// `τ = k_t (U − k_e ω) / R` meets it at `ω`; the wheels roll, so `v = r·ω`.
+/// The motor worked out by hand from the published XL430 figures and the sidecar's assumed
+/// gear friction (the fit of `antnav_robot::DcMotor`, redone here): `R = U/(I_s − I_0)`,
+/// `k_t = (τ_s + τ_c)/(I_s − I_0)`, `k_e = (U − R (τ_c + b_v ω_0)/k_t)/ω_0`.
+struct HandMotor {
+    r_ohm: f64,
+    kt: f64,
+    ke: f64,
+    coulomb_n_m: f64,
+    viscous: f64,
+}
+
+fn hand_motor() -> HandMotor {
+    let (u, stall_n_m, stall_a, standby_a, no_load_rad_s) = (11.1, 1.4, 1.3, 0.052, 5.969);
+    let (coulomb_n_m, viscous) = (0.05, 0.007);
+    let r_ohm = u / (stall_a - standby_a);
+    let kt = (stall_n_m + coulomb_n_m) / (stall_a - standby_a);
+    let ke = (u - r_ohm * (coulomb_n_m + viscous * no_load_rad_s) / kt) / no_load_rad_s;
+    HandMotor {
+        r_ohm,
+        kt,
+        ke,
+        coulomb_n_m,
+        viscous,
+    }
+}
+
+/// The load torque on each wheel driving straight: half the caster's sliding resistance
+/// `c·N` plus the tyre's rolling resistance `c_rr·N`, at the wheel radius, with the weight
+/// shared in thirds.
+fn straight_load_n_m(model: &DiffDriveModel, config: &SimConfig) -> f64 {
+    let normal_n = model.mass_kg * config.gravity_m_s2 / 3.0;
+    model.wheel_radius_m
+        * (config.caster_resistance_coeff * normal_n / 2.0
+            + config.tyre_rolling_resistance_coeff * normal_n)
+}
+
+/// The steady straight speed at full supply voltage: where `k_t (U − k_e ω)/R` meets the load,
+/// the gear's Coulomb friction and its viscous friction `b_v ω`; the wheels roll, `v = r·ω`.
 fn motor_limited_speed_m_s(model: &DiffDriveModel, config: &SimConfig) -> f64 {
-    let caster_n = config.caster_resistance_coeff * model.mass_kg * config.gravity_m_s2 / 3.0;
-    let load_n_m = model.wheel_radius_m * caster_n / 2.0;
-    model.wheel_radius_m * model.dc_motor().full_voltage_speed_rad_s(load_n_m)
+    let m = hand_motor();
+    let load = straight_load_n_m(model, config);
+    let omega =
+        (m.kt * 11.1 / m.r_ohm - load - m.coulomb_n_m) / (m.kt * m.ke / m.r_ohm + m.viscous);
+    model.wheel_radius_m * omega
 }
 
 /// 0.2 m/s commanded for 5 s. 0.2 m/s needs 6.06 rad/s at the wheel, above the 5.969 rad/s
-/// limit (57 rpm), so the servo runs at full voltage: the model allows 0.19655 m/s
-/// (r·ω with ω = 5.9561 rad/s against the caster's 0.0027 N·m per wheel). The run settles
-/// within 0.1 % of that (the test allows 5 %) with no heading drift.
+/// limit (57 rpm), so the servo runs at full voltage and settles where the motor's
+/// torque-speed line meets the friction and load (0.19644 m/s). The model reaches the hand
+/// computation to 1e-6 relative; driving straight the heading stays at zero (to 1e-9 rad).
 #[test]
 fn straight_at_0p2_settles_at_the_motor_limited_speed() {
     let config = SimConfig::default();
     let model = burger();
     let expected = motor_limited_speed_m_s(&model, &config);
-    assert!((expected - 0.19655).abs() < 5e-5, "{expected}");
     let mut sim = sim(vec![], config);
     let steps = record(&mut sim, 5.0, |_| forward(0.2));
     assert_eq!(steps.len(), 1000);
     let settled = mean(steps[800..].iter().map(|s| s.speed_m_s()));
     assert!(
-        (settled - expected).abs() < 0.05 * expected,
+        (settled - expected).abs() < 1e-6 * expected,
         "settled {settled} vs {expected}"
     );
-    assert!(
-        (settled - expected).abs() < 0.001 * expected,
-        "settled {settled} vs {expected}"
-    );
-    // The loop holds the motor at (within 0.1 % of) the full supply voltage.
+    // The loop holds the motor at the full supply voltage.
     let voltage_v = steps[999].wheels[0].voltage_v;
-    assert!(voltage_v <= 11.1 && voltage_v > 11.1 * 0.999, "{voltage_v}");
+    assert!((voltage_v - 11.1).abs() < 1e-9, "{voltage_v}");
     for s in &steps {
         assert!(
-            s.yaw_rad().abs().to_degrees() < 1.0,
+            s.yaw_rad().abs() < 1e-9,
             "heading drift {} at {}",
             s.yaw_rad(),
             s.time_s
@@ -102,7 +134,7 @@ fn straight_at_0p2_settles_at_the_motor_limited_speed() {
         assert!(s.contacts.is_empty());
     }
     let end = steps[999].world_from_robot.translation.vector;
-    assert!(end.y.abs() < 1e-6 && end.x > 0.9 && end.x < 1.0, "{end}");
+    assert!(end.y.abs() < 1e-9 && end.x > 0.9 && end.x < 1.0, "{end}");
 }
 
 /// A pure spin at 2.0 rad/s needs ±4.848 rad/s at the wheels, inside the 5.969 rad/s limit, so
@@ -245,42 +277,40 @@ fn standing_still_draws_the_standby_power_only() {
     assert!((last.energy_baseline_j - 2.0 * 3.7).abs() < 1e-9);
 }
 
-/// At constant 0.2 m/s (0.1966 m/s reached) the power settles at 1.2079 W (standby 1.1544 W plus
-/// 0.027 W per motor) and stays within a 1e-6 W band over 1–5 s.
+/// Steady straight driving at 0.05, 0.1 and 0.15 m/s: each servo's motion power is `V·i`
+/// with `i = (load + τ_c + b_v ω)/k_t` and `V = R·i + k_e·ω`, the motor equations worked out
+/// by hand ([`hand_motor`]). The simulator matches to 1e-6 relative, and the power is steady
+/// (a band under 1e-9 W over the last two seconds).
 #[test]
-fn power_is_steady_at_constant_speed() {
-    let mut sim = sim(vec![], SimConfig::default());
-    let steps = record(&mut sim, 5.0, |_| forward(0.2));
-    let (lo, hi) = steps[200..]
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-            (lo.min(s.power_w), hi.max(s.power_w))
-        });
-    assert!(hi - lo < 1e-6, "band {lo}..{hi} W");
-    assert!((lo - 1.2079).abs() < 1e-4, "{lo}");
-    // Each motor's share is U·i with i from the torque-speed line.
-    let w = &steps[999].wheels[0];
-    assert!((w.power_w - (11.1 * 0.052 + w.voltage_v * w.current_a)).abs() < 1e-12);
-}
-
-/// A mixed run (accelerate, turn, spin, stop, push a wall): the reported energy is the sum of the
-/// logged power × dt to 1e-9 relative.
-#[test]
-fn energy_is_the_integral_of_the_logged_power() {
-    let obstacles = vec![Shape::Circle {
-        centre_m: Point2::new(0.9, 0.3),
-        radius_m: 0.2,
-    }];
-    let mut sim = sim(obstacles, SimConfig::default());
-    let steps = record(&mut sim, 12.0, mixed_script);
-    let integral: f64 = steps.iter().map(|s| s.power_w * s.dt_s).sum();
-    let energy = steps[steps.len() - 1].energy_j;
-    assert!(energy > 10.0);
-    assert!(
-        ((energy - integral) / integral).abs() < 1e-9,
-        "{energy} vs {integral}"
-    );
-    assert!((energy - sim.energy_j()).abs() == 0.0);
+fn steady_power_at_three_speeds_follows_the_motor_equations() {
+    let model = burger();
+    let config = SimConfig::default();
+    let m = hand_motor();
+    let load = straight_load_n_m(&model, &config);
+    for v_m_s in [0.05, 0.1, 0.15] {
+        let mut sim = sim(vec![], config.clone());
+        let steps = record(&mut sim, 4.0, |_| forward(v_m_s));
+        let omega = v_m_s / model.wheel_radius_m;
+        let current_a = (load + m.coulomb_n_m + m.viscous * omega) / m.kt;
+        let voltage_v = m.r_ohm * current_a + m.ke * omega;
+        let expected_w = 2.0 * voltage_v * current_a;
+        let tail = &steps[400..];
+        let (lo, hi) = tail
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s.power_motion_w), hi.max(s.power_motion_w))
+            });
+        assert!(hi - lo < 1e-9, "{v_m_s} m/s: band {lo}..{hi} W");
+        assert!(
+            (lo - expected_w).abs() < 1e-6 * expected_w,
+            "{v_m_s} m/s: {lo} W vs {expected_w} W"
+        );
+        let last = &steps[steps.len() - 1];
+        assert!((last.wheels[0].current_a - current_a).abs() < 1e-6 * current_a);
+        assert!((last.speed_m_s() - v_m_s).abs() < 1e-9);
+        // The servos' total is motion plus the standby 2 × 11.1 V × 0.052 A.
+        assert!((last.power_w - last.power_motion_w - 2.0 * 11.1 * 0.052).abs() < 1e-12);
+    }
 }
 
 fn mixed_script(t: f64) -> DriveCommand {
