@@ -138,8 +138,8 @@ fn straight_at_0p2_settles_at_the_motor_limited_speed() {
 }
 
 /// A pure spin at 2.0 rad/s needs ±4.848 rad/s at the wheels, inside the 5.969 rad/s limit, so
-/// the command itself is reachable: the spin settles within 0.1 % of 2.0 rad/s (5 % allowed)
-/// and the robot stays in place.
+/// the command itself is reachable: the spin settles at 2.0 rad/s to 1e-6 relative and the
+/// robot stays in place (0.1 mm).
 #[test]
 fn pure_spin_reaches_the_commanded_rate() {
     let model = burger();
@@ -152,14 +152,17 @@ fn pure_spin_reaches_the_commanded_rate() {
         omega_rad_s: 2.0,
     });
     let settled = mean(steps[800..].iter().map(|s| s.twist.yaw_rate_rad_s));
-    assert!((settled - 2.0).abs() < 0.05 * 2.0, "{settled}");
-    assert!((settled - 2.0).abs() < 0.001 * 2.0, "{settled}");
+    assert!((settled - 2.0).abs() < 1e-6 * 2.0, "{settled}");
+    // The rolling wheels pin the spin's centre to the axle midpoint, the base origin; the
+    // contacts' regularising compliance lets it creep 7e-5 m during the spin-up.
     let drift = steps[999].world_from_robot.translation.vector.norm();
-    assert!(drift < 0.01, "the spin drifted {drift} m");
+    assert!(drift < 1e-4, "the spin drifted {drift} m");
 }
 
-/// From full speed (0.22 m/s commanded, clamped to the wheel limit; 0.1966 m/s reached) the
-/// robot stops — |v| < 5 mm/s for good — 0.13 s after the stop command (0.5 s allowed).
+/// From full speed (0.22 m/s commanded, clamped to the wheel limit; 0.1964 m/s reached) the
+/// robot stops — |v| < 5 mm/s for good — 0.185 s after the stop command (0.5 s allowed). It
+/// cannot stop sooner than the servo profile's deceleration allows:
+/// (0.1964 − 0.005) m/s / 2.475 m/s² = 0.077 s.
 #[test]
 fn stops_from_full_speed_within_half_a_second() {
     let mut sim = sim(vec![], SimConfig::default());
@@ -177,9 +180,10 @@ fn stops_from_full_speed_within_half_a_second() {
         .unwrap_or(0);
     let stop_time_s = steps[last_moving].time_s - 2.0;
     assert!(stop_time_s < 0.5, "stopping took {stop_time_s} s");
+    let profile_limited_s = (0.1964 - 0.005) / burger().max_linear_accel_mps2();
     assert!(
-        stop_time_s > 0.05,
-        "an implausibly abrupt stop: {stop_time_s} s"
+        stop_time_s > profile_limited_s,
+        "a stop faster than the profile allows: {stop_time_s} s"
     );
     assert!(steps[799].speed_m_s().abs() < 1e-4 && steps[799].twist.yaw_rate_rad_s.abs() < 1e-4);
 }
@@ -412,7 +416,9 @@ fn concave_polygon_is_solid() {
 }
 
 /// A wheel-speed command turns on the arc its speeds define: 3 and 5 rad/s give
-/// v = 0.132 m/s, ω = 0.4125 rad/s.
+/// v = 0.033·(3 + 5)/2 = 0.132 m/s, ω = 0.033·(5 − 3)/0.16 = 0.4125 rad/s: the wheels reach
+/// their speeds to 1e-6, the twist to 1e-5 (the base origin creeps sideways at 0.27 mm/s on
+/// the arc, 1 mm/s allowed).
 #[test]
 fn wheel_speed_commands_drive_the_arc() {
     let mut sim = sim(vec![], SimConfig::default());
@@ -424,19 +430,23 @@ fn wheel_speed_commands_drive_the_arc() {
     });
     let last = &steps[steps.len() - 1];
     assert!(
-        (last.speed_m_s() - 0.132).abs() < 1e-3,
+        (last.speed_m_s() - 0.132).abs() < 1e-5,
         "{}",
         last.speed_m_s()
     );
     assert!(
-        (last.twist.yaw_rate_rad_s - 0.4125).abs() < 1e-3,
+        (last.twist.yaw_rate_rad_s - 0.4125).abs() < 1e-5,
         "{}",
         last.twist.yaw_rate_rad_s
     );
-    assert!(last.twist.lateral_m_s.abs() < 1e-3);
     assert!(
-        (last.wheels[0].speed_rad_s - 3.0).abs() < 1e-3
-            && (last.wheels[1].speed_rad_s - 5.0).abs() < 1e-3
+        last.twist.lateral_m_s.abs() < 1e-3,
+        "{}",
+        last.twist.lateral_m_s
+    );
+    assert!(
+        (last.wheels[0].speed_rad_s - 3.0).abs() < 1e-6
+            && (last.wheels[1].speed_rad_s - 5.0).abs() < 1e-6
     );
 }
 

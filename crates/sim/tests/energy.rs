@@ -320,3 +320,45 @@ fn accelerations_stay_within_the_profile() {
     );
     assert!(reached < 0.5, "{reached}");
 }
+
+/// A spin in place at 1.5 rad/s: the wheels roll at ±1.5·0.08/0.033 rad/s about the axle
+/// midpoint, the caster slides on a 0.081 m circle and its resistance `c·N` is balanced by
+/// equal and opposite wheel forces `F = c·N·0.081/0.16`. Each servo's motion power is then
+/// `V·i` with `i = (r·F + c_rr·N·r + τ_c + b_v·ω)/k_t`, `V = R·i + k_e·ω` (worked out here
+/// from the datasheet and the sidecar); the simulator's steady power matches it to 1e-6 and
+/// holds within a 1e-9 W band.
+#[test]
+fn spin_power_is_steady_and_follows_the_motor_equations() {
+    let model = burger();
+    let config = SimConfig::default();
+    let (u, standby_a) = (11.1, 0.052);
+    let r_ohm = u / (1.3 - standby_a);
+    let kt = (1.4 + 0.05) / (1.3 - standby_a);
+    let ke = (u - r_ohm * (0.05 + 0.007 * 5.969) / kt) / 5.969;
+    let normal_n = model.mass_kg * config.gravity_m_s2 / 3.0;
+    let r = model.wheel_radius_m;
+    let yaw_rate = 1.5;
+    let omega = yaw_rate * 0.08 / r;
+    let wheel_force_n = config.caster_resistance_coeff * normal_n * 0.081 / 0.16;
+    let current_a = (r * wheel_force_n
+        + config.tyre_rolling_resistance_coeff * normal_n * r
+        + 0.05
+        + 0.007 * omega)
+        / kt;
+    let voltage_v = r_ohm * current_a + ke * omega;
+    let expected_w = 2.0 * voltage_v * current_a;
+    let (_, steps) = run(vec![], config, 4.0, |_| unicycle(0.0, yaw_rate));
+    let tail = &steps[400..];
+    let (lo, hi) = tail
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.power_motion_w), hi.max(s.power_motion_w))
+        });
+    assert!(hi - lo < 1e-9, "band {lo}..{hi} W");
+    assert!(
+        (lo - expected_w).abs() < 1e-6 * expected_w,
+        "{lo} W vs {expected_w} W"
+    );
+    let last = &steps[steps.len() - 1];
+    assert!((last.twist.yaw_rate_rad_s - yaw_rate).abs() < 1e-6 * yaw_rate);
+}
