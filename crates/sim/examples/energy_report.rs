@@ -182,6 +182,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|w| (w[1].speed_m_s() - w[0].speed_m_s()) / w[1].dt_s)
         .fold(0.0_f64, f64::max);
     println!("start to 90 % of 0.1965 m/s: {t90:.3} s; peak acceleration {peak_accel:.3} m/s^2");
+    let (_, steps) = run(&model, at(200.0), 3.0, |t| DriveCommand::Unicycle {
+        v_m_s: if t < 2.0 { 0.2 } else { 0.0 },
+        omega_rad_s: 0.0,
+    })?;
+    let x_at_stop = steps[399].world_from_robot.translation.x;
+    let x_end = steps[steps.len() - 1].world_from_robot.translation.x;
+    let peak_decel = steps
+        .windows(2)
+        .map(|w| (w[0].speed_m_s() - w[1].speed_m_s()) / w[1].dt_s)
+        .fold(0.0_f64, f64::max);
+    println!(
+        "stop from 0.1964 m/s: {:.2} mm travelled after the command; peak deceleration {peak_decel:.3} m/s^2",
+        1000.0 * (x_end - x_at_stop)
+    );
 
     println!("\n## Sensitivity of the script's motion energy (200 Hz) to assumed constants");
     let (base, _) = run(&model, at(200.0), 11.0, script)?;
