@@ -519,6 +519,22 @@ mod tests {
         assert_eq!(part("energy_scored_j"), part("energy_motion_j"));
         assert_eq!(part("peak_power_window_s"), 0.010);
         assert_eq!(json["baseline_parts"].as_array().map(Vec::len), Some(3));
+        // The robot scope adds every part.
+        let mut whole = args(
+            "worlds/office_10x8.toml",
+            Some("0.2,0"),
+            None,
+            "2",
+            Some("0.6,4.25,0"),
+        );
+        whole.energy_scope = Scope::Robot;
+        let whole = to_json(&simulate(&whole).unwrap_or_else(|e| panic!("{e:#}")));
+        assert_eq!(whole["energy_scope"], "robot");
+        let sum = part("energy_motion_j") + part("energy_standby_j") + part("energy_baseline_j");
+        assert!(
+            (whole["energy_scored_j"].as_f64().unwrap_or(f64::NAN) - sum).abs() < 1e-9,
+            "{whole}"
+        );
     }
 
     #[test]
