@@ -8,6 +8,7 @@ use std::collections::{BTreeMap, VecDeque};
 use nalgebra::{Isometry3, Matrix3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::RobotError;
+use crate::electronics::Electronics;
 use crate::hull::{contains, convex_hull, distance_to_segment};
 use crate::motor::{DcMotor, MotorConstants};
 
@@ -105,6 +106,9 @@ pub struct DiffDriveModel {
     pub wheel_limits: WheelLimits,
     /// Motor constants (from the sidecar).
     pub motor: MotorConstants,
+    /// The other electronics' baseline power (from the sidecar's `[[electronics]]`; empty when
+    /// the model is built from URDF text alone).
+    pub electronics: Electronics,
 }
 
 impl DiffDriveModel {
@@ -277,6 +281,7 @@ impl DiffDriveModel {
             casters_base_m,
             wheel_limits,
             motor,
+            electronics: Electronics::default(),
         })
     }
 
@@ -293,6 +298,18 @@ impl DiffDriveModel {
     /// Top spin rate with the wheels at their speed limit in opposite directions, rad/s.
     pub fn max_angular_speed_rad_s(&self) -> f64 {
         2.0 * self.max_linear_speed_m_s() / self.wheel_separation_m
+    }
+
+    /// The forward acceleration limit of the drivetrain: both wheels at the servo's profile
+    /// acceleration, `r·α_profile`, m/s².
+    pub fn max_linear_accel_mps2(&self) -> f64 {
+        self.wheel_radius_m * self.motor.profile_acceleration_rad_s2
+    }
+
+    /// The yaw acceleration limit of the drivetrain: the wheels at the profile acceleration in
+    /// opposite directions, `2·r·α_profile / separation`, rad/s².
+    pub fn max_angular_accel_radps2(&self) -> f64 {
+        2.0 * self.max_linear_accel_mps2() / self.wheel_separation_m
     }
 
     /// Wheel speeds for a unicycle command (forward speed `v_m_s`, yaw rate `omega_rad_s`),
