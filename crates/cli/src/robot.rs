@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use antnav_robot::{DiffDriveModel, MotorConstants};
+use antnav_robot::{DiffDriveModel, Electronics, MotorConstants};
 use antnav_scenario::{EnergyBasis, EnergyCalibration, RunSpec, calibrate_for_run};
 use antnav_world::{Bounds, World};
 use anyhow::{Context, Result};
@@ -23,11 +23,16 @@ pub fn load_robot(path: Option<&Path>) -> Result<DiffDriveModel> {
                 BURGER_MOTORS,
                 "robots/turtlebot3_burger.motors.toml (built in)",
             )?;
-            Ok(DiffDriveModel::from_urdf_str(
+            let mut model = DiffDriveModel::from_urdf_str(
                 BURGER_URDF,
                 "robots/turtlebot3_burger.urdf (built in)",
                 motor,
-            )?)
+            )?;
+            model.electronics = Electronics::from_toml_str(
+                BURGER_MOTORS,
+                "robots/turtlebot3_burger.motors.toml (built in)",
+            )?;
+            Ok(model)
         }
     }
 }

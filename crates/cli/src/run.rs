@@ -77,8 +77,8 @@ pub struct RunArgs {
     /// cell diagonal (so the tracker's footprint check holds on every free cell).
     #[arg(long, allow_hyphen_values = true)]
     inflate_m: Option<f64>,
-    /// Which power the energy E counts: motion, servos (default) or all.
-    #[arg(long, default_value = "servos")]
+    /// Which power the energy E counts: motion (default), servos or robot.
+    #[arg(long, default_value = "motion")]
     energy_basis: EnergyBasis,
     /// Physics rate, Hz.
     #[arg(long, default_value_t = 200.0, allow_hyphen_values = true)]

@@ -126,9 +126,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("\n## Per planner (means over runs that reached the goal)\n");
     println!(
-        "| planner | reached | contacts | planned m | executed m | xt rms m | xt max m | travel s | rot s | E meas J | E an J | R meas | R an | median |E err| total | median |E err| motion | worst motion err |"
+        "| planner | reached | contacts | planned m | executed m | xt rms m | xt max m | travel s | rot s | E meas J | E an J | R meas | R an | median |E err| robot total | worst total err | median |E err| motion | worst motion err |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for pl in &planners {
         let runs: Vec<&RunOutput> = outputs
             .iter()
@@ -145,8 +145,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let err_total: Vec<f64> = ok
             .iter()
             .map(|o| {
-                ((o.result.e_analytic_j.unwrap_or(0.0) - o.result.energy_j) / o.result.energy_j)
-                    .abs()
+                let r = &o.result;
+                let measured = r.energy_motion_j + r.energy_standby_j + r.energy_baseline_j;
+                let analytic = analytic_energy_on(o, EnergyBasis::Robot).unwrap_or(0.0);
+                ((analytic - measured) / measured).abs()
             })
             .collect();
         let err_motion: Vec<f64> = ok
@@ -159,7 +161,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })
             .collect();
         println!(
-            "| {pl} | {}/{total} | {} | {:.3} | {:.3} | {:.4} | {:.4} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} | {:.1} % | {:.1} % | {:.1} % |",
+            "| {pl} | {}/{total} | {} | {:.3} | {:.3} | {:.4} | {:.4} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} | {:.1} % | {:.1} % | {:.1} % | {:.1} % |",
             ok.len(),
             runs.iter().map(|o| o.result.contacts).sum::<u64>(),
             f(&|o| o.result.planned_length_m.unwrap_or(0.0)),
@@ -175,6 +177,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             f(&|o| o.result.r_measured.unwrap_or(0.0)),
             f(&|o| o.result.r_analytic.unwrap_or(0.0)),
             100.0 * median(err_total.clone()),
+            100.0 * err_total.iter().copied().fold(0.0, f64::max),
             100.0 * median(err_motion.clone()),
             100.0 * err_motion.iter().copied().fold(0.0, f64::max),
         );
@@ -200,6 +203,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rot_e: Vec<f64> = ok.iter().map(|o| o.result.energy_rotate_j).collect();
     let turns: Vec<f64> = ok.iter().map(|o| o.result.turns_executed as f64).collect();
     println!("\n## Rotation against turns ({} runs)\n", ok.len());
+    // Runs in quartiles of the heading change they plan (path turns + turning onto the path at
+    // the start and onto the goal heading at the end).
+    let mut order: Vec<usize> = (0..ok.len()).collect();
+    order.sort_by(|&a, &b| heading[a].total_cmp(&heading[b]));
+    println!(
+        "| quartile of planned heading change | runs | heading change rad | rotation time s | rotation energy J | executed turns |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for q in 0..4 {
+        let part = &order[q * order.len() / 4..(q + 1) * order.len() / 4];
+        let m = |v: &[f64]| mean(&part.iter().map(|&i| v[i]).collect::<Vec<_>>());
+        println!(
+            "| Q{} | {} | {:.2} | {:.2} | {:.3} | {:.1} |",
+            q + 1,
+            part.len(),
+            m(&heading),
+            m(&rot_t),
+            m(&rot_e),
+            m(&turns)
+        );
+    }
+    println!();
     println!(
         "Spearman rank correlation: rotation time vs heading change {:.3}, rotation energy vs heading change {:.3}, rotation time vs executed turns {:.3}",
         spearman(&heading, &rot_t),

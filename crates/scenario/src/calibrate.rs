@@ -159,7 +159,7 @@ impl Window {
         match basis {
             EnergyBasis::Motion => self.energy[0],
             EnergyBasis::Servos => self.energy[0] + self.energy[1],
-            EnergyBasis::All => self.energy.iter().sum(),
+            EnergyBasis::Robot => self.energy.iter().sum(),
         }
     }
 }

@@ -17,14 +17,13 @@ pub struct PowerParts {
 }
 
 impl PowerParts {
-    /// The parts of `step` for `model`: standby is both servos' `U·I_standby`, motion the rest
-    /// of the servos' draw; no baseline is modelled.
+    /// The parts the simulator reports for `step` (`model` is the robot it simulates).
     pub fn of(step: &SimStep, model: &DiffDriveModel) -> Self {
-        let standby_w = 2.0 * model.motor.supply_voltage_v * model.motor.standby_current_a;
+        let _ = model;
         Self {
-            motion_w: (step.power_w - standby_w).max(0.0),
-            standby_w,
-            baseline_w: 0.0,
+            motion_w: step.power_motion_w,
+            standby_w: step.power_standby_w,
+            baseline_w: step.power_baseline_w,
         }
     }
 
@@ -33,40 +32,51 @@ impl PowerParts {
         match basis {
             EnergyBasis::Motion => self.motion_w,
             EnergyBasis::Servos => self.motion_w + self.standby_w,
-            EnergyBasis::All => self.motion_w + self.standby_w + self.baseline_w,
+            EnergyBasis::Robot => self.motion_w + self.standby_w + self.baseline_w,
         }
     }
 }
 
-/// Which power the paper's E (Eq. 24–28) counts, measured and analytic alike.
+/// Which power the paper's E (Eq. 24–28) counts, measured and analytic alike; the same
+/// choice as the simulator's [`antnav_sim::EnergyScope`], with the same names and default.
 ///
-/// Default [`EnergyBasis::Servos`]: the wheel servos' electrical draw, standby included. The
-/// paper's `E_L = U I t_L` and `E_θ = P t_θ` are the drive's current and power over time, and a
-/// powered servo draws its standby whether the path is short or long, so it belongs to what a
-/// path costs; `Motion` isolates the part a path's shape changes, `All` adds the rest of the
-/// robot's electronics (a whole-robot budget).
+/// Default [`EnergyBasis::Motion`]: the servos' draw above standby, what the path's length and
+/// turns change. Standby and the other electronics grow with the duration alone, so scoring
+/// with them ranks paths by time; `Servos` adds the standby, `Robot` everything the battery
+/// supplies (a whole-robot budget).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum EnergyBasis {
     /// The servos' draw above standby.
+    #[default]
     Motion,
     /// Both servos' whole draw (motion + standby).
-    #[default]
     Servos,
     /// Servos plus the robot's other electronics.
-    All,
+    Robot,
+}
+
+impl From<EnergyBasis> for antnav_sim::EnergyScope {
+    fn from(b: EnergyBasis) -> Self {
+        match b {
+            EnergyBasis::Motion => Self::Motion,
+            EnergyBasis::Servos => Self::Servos,
+            EnergyBasis::Robot => Self::Robot,
+        }
+    }
 }
 
 impl EnergyBasis {
     /// Every basis, in order.
-    pub const ALL: [EnergyBasis; 3] = [EnergyBasis::Motion, EnergyBasis::Servos, EnergyBasis::All];
+    pub const ALL: [EnergyBasis; 3] =
+        [EnergyBasis::Motion, EnergyBasis::Servos, EnergyBasis::Robot];
 
     /// The name used in flags and files.
     pub fn name(self) -> &'static str {
         match self {
             EnergyBasis::Motion => "motion",
             EnergyBasis::Servos => "servos",
-            EnergyBasis::All => "all",
+            EnergyBasis::Robot => "robot",
         }
     }
 }
@@ -78,7 +88,7 @@ impl std::str::FromStr for EnergyBasis {
         Self::ALL
             .into_iter()
             .find(|b| b.name() == s)
-            .ok_or_else(|| format!("unknown energy basis `{s}` (known: motion, servos, all)"))
+            .ok_or_else(|| format!("unknown energy basis `{s}` (known: motion, servos, robot)"))
     }
 }
 

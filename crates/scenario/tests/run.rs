@@ -76,8 +76,9 @@ fn the_lab_run_reaches_its_goal_and_accounts_every_joule() {
     let out = drive(&spec);
     assert_at_goal(&spec, &out, 0.1, 0.25);
     let r = &out.result;
-    // Servos basis: E is motion + standby, and translate + rotate splits the same total.
-    assert!((r.energy_motion_j + r.energy_standby_j - r.energy_j).abs() < 1e-9);
+    // The default basis is the motion part; translate + rotate splits the same total.
+    assert_eq!(r.energy_j, r.energy_motion_j);
+    assert!(r.energy_baseline_j > 0.0 && r.energy_motion_j > 0.0);
     assert!((r.energy_translate_j + r.energy_rotate_j - r.energy_j).abs() < 1e-9);
     // Standby is both servos' U·I_standby for the whole run.
     let standby_w = 2.0 * 11.1 * 0.052;
@@ -151,7 +152,7 @@ fn a_straight_run_costs_what_the_calibrated_analytic_energy_predicts() {
     let world = walled(6.0, 2.0, vec![]);
     let mut spec = RunSpec::new(world, burger(), [0.5, 1.0], [5.5, 1.0], "astar");
     spec.start_yaw_rad = Some(0.0);
-    for basis in [EnergyBasis::Servos, EnergyBasis::All] {
+    for basis in EnergyBasis::ALL {
         spec.energy_basis = basis;
         let out = drive(&spec);
         assert_eq!(out.result.outcome, Outcome::Reached, "{}", out.detail);
