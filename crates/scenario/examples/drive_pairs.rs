@@ -3,6 +3,9 @@
 //!
 //! `cargo run --release -p antnav-scenario --example drive_pairs -- [--planners a,b] FILE...`
 //! (default planners `ieaco,ieaco-asrank,astar`; default files the office and warehouse pairs).
+//! `--random N --seed S` replaces each file's pairs by N pairs drawn with a seeded RNG: start
+//! and goal uniform over the free cells of the planning grid, at least 3 m apart, headings
+//! uniform (pairs nobody picked).
 
 use std::path::PathBuf;
 
@@ -44,6 +47,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         planners = args[i + 1].split(',').map(str::to_string).collect();
         args.drain(i..=i + 1);
     }
+    let mut random: Option<(usize, u64)> = None;
+    if let Some(i) = args.iter().position(|a| a == "--random") {
+        let n: usize = args[i + 1].parse()?;
+        let seed = match args.iter().position(|a| a == "--seed") {
+            Some(j) => {
+                let s: u64 = args[j + 1].parse()?;
+                args.drain(j..=j + 1);
+                s
+            }
+            None => 1,
+        };
+        let i = args.iter().position(|a| a == "--random").unwrap_or(i);
+        args.drain(i..=i + 1);
+        random = Some((n, seed));
+    }
     let files: Vec<PathBuf> = if args.is_empty() {
         vec![
             repo("scenarios/pairs/office.toml"),
@@ -58,7 +76,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let pairs = PairsFile::from_file(file)?;
         let world_path = pairs.world.clone().ok_or("pairs file names no world")?;
         let world = antnav_world::World::from_file(&world_path)?;
-        for pair in &pairs.pairs {
+        let pairs = match random {
+            Some((n, seed)) => random_pairs(&world, &robot, n, seed)?,
+            None => pairs.pairs.clone(),
+        };
+        for pair in &pairs {
             for planner in &planners {
                 let mut spec = RunSpec::new(
                     world.clone(),
@@ -122,6 +144,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 );
             }
         }
+    }
+
+    println!("\n## Runs that did not reach the goal\n");
+    for (w, p, pl, spec, out) in &outputs {
+        if let Ok(o) = out
+            && o.result.outcome == Outcome::Reached
+        {
+            continue;
+        }
+        let why = match out {
+            Ok(o) => format!("{}: {}", o.result.outcome, o.detail),
+            Err(e) => e.clone(),
+        };
+        println!(
+            "- {w} {p} {pl}: start {:?} yaw {:?}, goal {:?} yaw {:?}: {why}",
+            spec.start_m, spec.start_yaw_rad, spec.goal_m, spec.goal_yaw_rad
+        );
     }
 
     println!("\n## Per planner (means over runs that reached the goal)\n");
@@ -232,6 +271,46 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         spearman(&turns, &rot_t)
     );
     Ok(())
+}
+
+/// `n` pairs drawn uniformly from the free cells of `world`'s planning grid for `robot`, each
+/// at least 3 m apart, with uniform headings.
+fn random_pairs(
+    world: &antnav_world::World,
+    robot: &antnav_robot::DiffDriveModel,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<antnav_scenario::Pair>, Box<dyn std::error::Error>> {
+    use rand::{RngExt, SeedableRng};
+    let grid = antnav_grid::inflate::inflate(
+        &world.rasterise()?,
+        antnav_scenario::default_inflation_m(robot, world.resolution_m),
+    )?;
+    let free: Vec<[f64; 2]> = (0..grid.len())
+        .map(|i| grid.coord(i))
+        .filter(|&c| grid.is_free(c))
+        .map(|c| grid.world_from_cell(c))
+        .collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::new();
+    while out.len() < n {
+        let a = free[rng.random_range(0..free.len())];
+        let b = free[rng.random_range(0..free.len())];
+        if (a[0] - b[0]).hypot(a[1] - b[1]) < 3.0 {
+            continue;
+        }
+        let yaw = |r: &mut rand_chacha::ChaCha8Rng| {
+            r.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+        };
+        out.push(antnav_scenario::Pair {
+            name: format!("random-{seed}-{}", out.len()),
+            start_m: a,
+            start_yaw_rad: Some(yaw(&mut rng)),
+            goal_m: b,
+            goal_yaw_rad: Some(yaw(&mut rng)),
+        });
+    }
+    Ok(out)
 }
 
 fn ranks(v: &[f64]) -> Vec<f64> {

@@ -52,9 +52,10 @@ pub struct TrackerParams {
     /// How far ahead in time the commanded arc is checked, s (Nav2: 1.0); never past the carrot.
     pub max_allowed_time_to_collision_up_to_carrot: f64,
     /// When the arc towards the carrot collides, retry with the lookahead shortened to 3/4, 1/2
-    /// and 1/4 (never below `max_allowed_time_to_collision_up_to_carrot·desired_linear_vel`)
-    /// before stopping with `CollisionAhead`: the chord to a far carrot cuts corners. Not a Nav2
-    /// parameter (Nav2 stops at once); default true.
+    /// and 1/4, and finally to two `collision_check_resolution` steps, before stopping with
+    /// `CollisionAhead`: the chord to a far carrot cuts corners, and a robot off its path's
+    /// heading beside an obstacle swings into it. Not a Nav2 parameter (Nav2 stops at once);
+    /// default true.
     pub shorten_lookahead_on_collision: bool,
     /// Arc length ahead of the last progress point searched for the robot's closest path point, m.
     /// Nav2 defaults to half the local costmap's size; 1.5 is that for the 3 m local costmap of

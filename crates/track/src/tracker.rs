@@ -329,11 +329,12 @@ impl Tracker {
             (nominal.status, nominal.command, nominal)
         } else {
             // The arc towards the carrot collides. Pure pursuit cuts corners by the chord to the
-            // carrot, so pull the carrot in (never below the distance the time horizon checks at
-            // the desired speed) and take the first arc that is free; otherwise stop.
-            let floor_m = (self.params.max_allowed_time_to_collision_up_to_carrot
-                * self.params.desired_linear_vel)
-                .max(self.params.collision_check_resolution);
+            // carrot, so pull the carrot in and take the first arc that is free; otherwise stop.
+            // The last try is two check steps ahead: an arc that short hugs the path, so a robot
+            // beside an obstacle and off the path's heading turns onto the path instead of
+            // swinging into the obstacle. (The check still covers its whole arc, which is longer
+            // than the robot's braking distance at the top speed.)
+            let floor_m = 2.0 * self.params.collision_check_resolution;
             let mut outcome = (
                 TrackStatus::CollisionAhead,
                 self.decelerate(last, dt_s),
@@ -478,7 +479,7 @@ fn in_place(turn: VelocityCommand) -> VelocityCommand {
 
 /// Fractions of the lookahead tried, in order, when the arc towards the carrot collides
 /// (`shorten_lookahead_on_collision`).
-pub const SHORTENED_LOOKAHEAD_FRACTIONS: [f64; 3] = [0.75, 0.5, 0.25];
+pub const SHORTENED_LOOKAHEAD_FRACTIONS: [f64; 4] = [0.75, 0.5, 0.25, 0.0];
 
 /// One candidate of the tick: the carrot for one lookahead and what the tracker would command.
 #[derive(Debug, Clone, Copy)]

@@ -481,3 +481,44 @@ fn follows_a_dense_staircase_grid_path() {
     let error_m = (run.final_position - Point2::new(goal.0, goal.1)).norm();
     assert!(error_m < 0.25, "ends {error_m} m from the goal");
 }
+
+/// A robot that starts 40° off its path (below the 45° rotate-to-heading threshold) right
+/// beside an obstacle: the arcs towards the usual carrots swing it into the obstacle. Pulling
+/// the carrot in to two check steps gets it onto the path; without shortening (Nav2's
+/// behaviour) it stops for good, safely. The checker keeps a 1 cm margin (as a grid checker's
+/// raster does): the robot, which lags its commands, follows a free arc only approximately.
+#[test]
+fn a_start_beside_an_obstacle_off_the_path_heading_gets_onto_the_path() {
+    let margin_m = 0.01;
+    let world = DiscWorld {
+        rects: vec![Rect::new(0.05, ROBOT_RADIUS_M + 0.06, 1.0, 0.6)],
+        radius_m: ROBOT_RADIUS_M + margin_m,
+    };
+    for shorten in [true, false] {
+        let mut params = burger_params();
+        params.shorten_lookahead_on_collision = shorten;
+        let mut robot = Robot::at(0.0, 0.0, 40f64.to_radians());
+        let run = drive(
+            params,
+            &[(0.0, 0.0), (2.0, 0.0)],
+            None,
+            &mut robot,
+            &world,
+            40.0,
+        );
+        // Clearance is measured with the checker's disc: the robot's own disc is `margin_m` smaller.
+        assert!(
+            run.min_clearance_m + margin_m > 0.0,
+            "contact (shorten: {shorten}): {}",
+            run.min_clearance_m
+        );
+        if shorten {
+            reached_once_and_stays(&run);
+        } else {
+            assert_eq!(
+                run.ticks.last().unwrap().status,
+                TrackStatus::CollisionAhead
+            );
+        }
+    }
+}
