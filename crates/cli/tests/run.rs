@@ -1,0 +1,187 @@
+//! `antnav run` as a user calls it: the JSON keys of a run, exit codes, and errors that name the
+//! input at fault.
+
+// Test code: a failed unwrap is a failed test, with its message.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn repo(path: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+        .display()
+        .to_string()
+}
+
+fn run(rest: &[&str]) -> Output {
+    let lab = repo("worlds/lab_2p5m.toml");
+    let mut args = vec!["run", "--world", lab.as_str()];
+    args.extend_from_slice(rest);
+    Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args(&args)
+        .output()
+        .expect("the antnav binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The keys of `RunResult`, which `antnav run --format json` prints and scripts rely on.
+const KEYS: [&str; 24] = [
+    "outcome",
+    "reached_goal",
+    "contacts",
+    "planned_length_m",
+    "executed_length_m",
+    "cross_track_mean_m",
+    "cross_track_rms_m",
+    "cross_track_max_m",
+    "travel_time_s",
+    "rotation_time_s",
+    "turns_planned",
+    "turns_executed",
+    "min_clearance_m",
+    "energy_j",
+    "energy_translate_j",
+    "energy_rotate_j",
+    "energy_motion_j",
+    "energy_standby_j",
+    "energy_baseline_j",
+    "e_analytic_j",
+    "r_analytic",
+    "r_measured",
+    "planning_time_s",
+    "sim_wall_time_s",
+];
+
+#[test]
+fn a_run_prints_exactly_the_result_keys_and_exits_0() {
+    let o = run(&[
+        "--start",
+        "0.3,0.3,0deg",
+        "--goal",
+        "2.2,2.2,1.5708",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut want = KEYS.to_vec();
+    want.sort_unstable();
+    let mut got = keys.clone();
+    got.sort_unstable();
+    assert_eq!(got, want);
+    assert_eq!(v["outcome"], "reached");
+    assert_eq!(v["contacts"], 0);
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_input() {
+    let cases: [(&[&str], &str); 6] = [
+        (&["--start", "0.3,0.3", "--goal", "0.9,0.7"], "goal"),
+        (
+            &["--start", "0.3,0.3", "--goal", "3.0,1.0"],
+            "outside the world",
+        ),
+        (&["--start", "0.07,1.2", "--goal", "2.2,2.2"], "start"),
+        (
+            &[
+                "--start",
+                "0.3,0.3",
+                "--goal",
+                "2.2,2.2",
+                "--tracker",
+                "xy_goal_tolerance=-0.1",
+            ],
+            "xy_goal_tolerance",
+        ),
+        (
+            &[
+                "--start",
+                "0.3,0.3",
+                "--goal",
+                "2.2,2.2",
+                "--physics-hz",
+                "-5",
+            ],
+            "physics_hz",
+        ),
+        (&["--start", "0.3,0.3,90grad", "--goal", "2.2,2.2"], "yaw"),
+    ];
+    for (args, needle) in cases {
+        let o = run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_robot_that_is_not_differential_drive_is_refused() {
+    let dir = std::env::temp_dir().join(format!("antnav-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("one_wheel.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="one_wheel">
+  <link name="base_link"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="wheel"><collision><geometry><cylinder radius="0.03" length="0.02"/></geometry></collision></link>
+  <joint name="wheel_joint" type="continuous"><parent link="base_link"/><child link="wheel"/><axis xyz="0 1 0"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    std::fs::copy(
+        repo("robots/turtlebot3_burger.motors.toml"),
+        dir.join("one_wheel.motors.toml"),
+    )
+    .unwrap();
+    let o = run(&[
+        "--start",
+        "0.3,0.3",
+        "--goal",
+        "2.2,2.2",
+        "--robot",
+        urdf.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("one_wheel.urdf"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unreachable_goal_is_a_result_with_exit_1() {
+    // A goal sealed in a box of four walls.
+    let dir = std::env::temp_dir().join(format!("antnav-run-sealed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = dir.join("sealed.toml");
+    std::fs::write(
+        &world,
+        "name = \"sealed\"\n[bounds]\nmin_m = [0.0, 0.0]\nmax_m = [4.0, 4.0]\n\
+         [[obstacle]]\nkind = \"rectangle\"\nmin_m = [2.5, 2.5]\nmax_m = [3.5, 2.6]\n\
+         [[obstacle]]\nkind = \"rectangle\"\nmin_m = [2.5, 3.4]\nmax_m = [3.5, 3.5]\n\
+         [[obstacle]]\nkind = \"rectangle\"\nmin_m = [2.5, 2.6]\nmax_m = [2.6, 3.4]\n\
+         [[obstacle]]\nkind = \"rectangle\"\nmin_m = [3.4, 2.6]\nmax_m = [3.5, 3.4]\n",
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "run",
+            "--world",
+            world.to_str().unwrap(),
+            "--start",
+            "0.6,0.6",
+            "--goal",
+            "3.0,3.0",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "no_path");
+    assert_eq!(v["planned_length_m"], serde_json::Value::Null);
+}
