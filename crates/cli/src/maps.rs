@@ -10,11 +10,7 @@ use anyhow::Result;
 /// antnav world file (rasterised at its resolution, not inflated), anything else (`.txt`, `.m`,
 /// ...) the 0/1 matrix text of the ACO literature. Reader errors already name the file and line.
 pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = extension(path);
     Ok(match ext.as_str() {
         "map" => movingai::read_map(path)?,
         "yaml" | "yml" => ros::read_map_yaml(path)?,
@@ -28,11 +24,7 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
 /// any other grid map (`.map`, 0/1 matrix) becomes blocks of `cell_size_m` (the way the
 /// `worlds/*_blocks.toml` worlds are built from the paper's unit grids).
 pub fn load_world(path: &Path, cell_size_m: f64) -> Result<antnav_world::World> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = extension(path);
     Ok(match ext.as_str() {
         "toml" => antnav_world::World::from_file(path)?,
         "yaml" | "yml" => {
@@ -45,4 +37,12 @@ pub fn load_world(path: &Path, cell_size_m: f64) -> Result<antnav_world::World> 
             antnav_world::World::from_grid(&grid, cell_size_m)?
         }
     })
+}
+
+/// The lower-case extension of `path` (empty when it has none).
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default()
 }

@@ -1,30 +1,13 @@
 //! Acceptance tests of the simulated TurtleBot3 Burger: step responses, walls, power and energy,
 //! determinism. Figures the tests pin are stated in each test's comment.
 
-use std::path::PathBuf;
-
-use antnav_robot::{DiffDriveModel, WheelSpeeds, load_urdf_file};
+use antnav_robot::{DiffDriveModel, WheelSpeeds};
 use antnav_sim::{DriveCommand, Sim, SimConfig, SimError, SimStep};
-use antnav_world::{Bounds, Shape, World};
+use antnav_world::Shape;
 use nalgebra::{Isometry2, Point2, Vector2};
 
-fn burger() -> DiffDriveModel {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/turtlebot3_burger.urdf");
-    load_urdf_file(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn world(obstacles: Vec<Shape>) -> World {
-    World {
-        name: "test".to_owned(),
-        bounds: Bounds {
-            min_m: Point2::new(-10.0, -10.0),
-            max_m: Point2::new(10.0, 10.0),
-        },
-        resolution_m: 0.05,
-        obstacles,
-    }
-}
+mod common;
+use common::{burger, world};
 
 fn sim_at(obstacles: Vec<Shape>, config: SimConfig, start: Isometry2<f64>) -> Sim {
     Sim::new(&world(obstacles), &burger(), start, config).unwrap_or_else(|e| panic!("{e}"))

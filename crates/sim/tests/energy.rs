@@ -3,32 +3,15 @@
 //! current and acceleration limits. Expectations are derived in each test, not read off the
 //! simulator.
 
-use std::path::PathBuf;
-
-use antnav_robot::{DiffDriveModel, load_urdf_file};
+use antnav_robot::DiffDriveModel;
 use antnav_sim::{
     DriveCommand, PEAK_POWER_WINDOW_S, Sim, SimConfig, SimObserver, SimStep, TrajectorySummary,
 };
-use antnav_world::{Bounds, Shape, World};
+use antnav_world::Shape;
 use nalgebra::{Isometry2, Point2, Vector2};
 
-fn burger() -> DiffDriveModel {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/turtlebot3_burger.urdf");
-    load_urdf_file(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn world(obstacles: Vec<Shape>) -> World {
-    World {
-        name: "test".to_owned(),
-        bounds: Bounds {
-            min_m: Point2::new(-10.0, -10.0),
-            max_m: Point2::new(10.0, 10.0),
-        },
-        resolution_m: 0.05,
-        obstacles,
-    }
-}
+mod common;
+use common::{burger, world};
 
 fn at(physics_hz: f64) -> SimConfig {
     SimConfig {
