@@ -19,17 +19,14 @@ fn entries(dir: &Path) -> Vec<String> {
     names
 }
 
-fn creators() -> Vec<(
-    &'static str,
-    fn(&Path, &RecordOptions) -> Result<Box<dyn Recorder>, RecordError>,
-)> {
-    let mut v: Vec<(
-        &'static str,
-        fn(&Path, &RecordOptions) -> Result<Box<dyn Recorder>, RecordError>,
-    )> = vec![("mcap", mcap_recorder)];
-    #[cfg(feature = "rerun")]
-    v.push(("rerun", antnav_record::rerun_recorder));
-    v
+type Create = fn(&Path, &RecordOptions) -> Result<Box<dyn Recorder>, RecordError>;
+
+fn creators() -> Vec<(&'static str, Create)> {
+    vec![
+        ("mcap", mcap_recorder as Create),
+        #[cfg(feature = "rerun")]
+        ("rerun", antnav_record::rerun_recorder as Create),
+    ]
 }
 
 #[test]
@@ -203,8 +200,7 @@ fn a_wrong_sized_pheromone_field_is_an_error_and_poisons_the_recorder() {
                 pheromone_per_cell: Some(&short),
                 ..ColonyIteration::default()
             })
-            .err()
-            .expect(name);
+            .expect_err(name);
         assert!(
             matches!(
                 err,
@@ -219,7 +215,7 @@ fn a_wrong_sized_pheromone_field_is_an_error_and_poisons_the_recorder() {
             err.to_string().contains("7 values for a 10 x 8 map"),
             "{name}: {err}"
         );
-        let later = rec.cmd_vel(0.0, 0.1, 0.0).err().expect(name);
+        let later = rec.cmd_vel(0.0, 0.1, 0.0).expect_err(name);
         assert!(
             matches!(later, RecordError::Poisoned { .. }),
             "{name}: {later}"
