@@ -7,9 +7,10 @@
 //! `world/executed`, `world/contacts`, `world/colony/{best_path,pheromone}` (iteration timeline),
 //! `plots/...` scalar series, `colony/...` lengths per iteration, `run/meta` and `run/metrics`.
 //!
-//! Rerun stamps every row with an id that includes the wall clock, so `.rrd` files of the same
-//! run are not byte-identical (the MCAP files are); the `log_time` timeline is switched off, so
-//! no wall-clock timeline appears in the viewer.
+//! Rerun stamps every row and chunk with an id that includes the wall clock, and gives each
+//! recording a random id, so `.rrd` files of the same run are not byte-identical (the MCAP files
+//! are). No timeline or property carries the wall clock: the `log_time` timeline is switched off
+//! and the recording's start time is the epoch.
 
 use std::path::{Path, PathBuf};
 
@@ -76,7 +77,14 @@ impl RerunRecorder {
         options.validate()?;
         let (output, file) = TempOutput::create(path)?;
         drop(file);
+        let name = path.file_stem().map_or_else(
+            || "antnav".to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        // Recording properties carry simulated time only: the start is the epoch, not now.
         let rec = rerun::RecordingStreamBuilder::new("antnav")
+            .recording_name(name)
+            .recording_started(rerun::datatypes::TimeInt(0))
             .with_blueprint(blueprint())
             .save(output.temp_path())
             .map_err(|e| RecordError::Rerun {

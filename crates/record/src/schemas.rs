@@ -120,11 +120,12 @@ pub struct RunMetrics {
     pub time_s: f64,
     /// The result as compact JSON.
     pub json: String,
-    /// Every numeric (and boolean) leaf, in the JSON's order.
+    /// Every numeric (and boolean) leaf, in `serde_json::Value` iteration order.
     pub values: Vec<MetricValue>,
 }
 
-/// Flattens the numeric and boolean leaves of `value` into dotted paths, in document order.
+/// Flattens the numeric and boolean leaves of `value` into dotted paths, in `serde_json::Value`
+/// iteration order (object keys sorted, array items in order).
 pub fn numeric_leaves(value: &serde_json::Value) -> Vec<MetricValue> {
     let mut out = Vec::new();
     walk(value, &mut String::new(), &mut out);
@@ -176,7 +177,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn leaves_are_dotted_paths_in_document_order() {
+    fn leaves_are_dotted_paths_in_value_order() {
         let v = serde_json::json!({"a": 1, "b": {"c": true, "d": [2.5, "x", null]}, "e": "s"});
         let leaves = numeric_leaves(&v);
         let got: Vec<(&str, f64)> = leaves.iter().map(|m| (m.key.as_str(), m.value)).collect();

@@ -64,7 +64,7 @@ pub enum PathKind {
 /// One planning iteration of the colony, as its observer reports it.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ColonyIteration<'a> {
-    /// Iteration number, 0-based.
+    /// Iteration number, 0-based (a colony that counts from 1 is shifted by its observer).
     pub iteration: usize,
     /// Length of the best path found so far, m.
     pub best_length_m: Option<f64>,
@@ -207,8 +207,9 @@ impl RecordOptions {
 /// A run calls `meta`, `robot`, `map` (once per layer) and `start_goal` first, then
 /// `colony_iteration` for each planning iteration, then `path`, `cmd_vel` and `robot_sample`
 /// while driving, then `metrics` and `finish`. Methods may be skipped (a plan-only recording
-/// has no robot samples). Implementations never change their inputs.
-pub trait Recorder {
+/// has no robot samples). Implementations never change their inputs. Recorders are `Send`, so a
+/// run (or a Ctrl-C handler that finishes the file) may hold one on another thread.
+pub trait Recorder: Send {
     /// The command line, version, seed and attached files.
     fn meta(&mut self, meta: &RecordMeta) -> Result<(), RecordError>;
     /// The robot's shape (footprint, wheels).
