@@ -9,8 +9,10 @@
 //!
 //! ```text
 //! cargo run -p antnav-record --example record_office -- [OUT_DIR] [--iterations N] [--ants N]
-//!     [--pheromone-every N] [--drive-s S]
+//!     [--pheromone-every N] [--drive-s S] [--repeat N]
 //! ```
+//! With `--repeat N` the runs without a recorder and with MCAP are made N times each and the
+//! smallest times are printed (the machine is shared; the minimum is the least disturbed).
 //! Writes `office.mcap`, `office.rrd`, `office_plan.mcap` (the colony alone) and
 //! `office_nopheromone.mcap` into OUT_DIR (default `target/record-example`).
 
@@ -38,6 +40,7 @@ struct Args {
     ants: usize,
     pheromone_every: usize,
     drive_s: f64,
+    repeat: usize,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -47,6 +50,7 @@ fn parse_args() -> Result<Args, String> {
         ants: 50,
         pheromone_every: 5,
         drive_s: 60.0,
+        repeat: 1,
     };
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -56,6 +60,7 @@ fn parse_args() -> Result<Args, String> {
             "--ants" => args.ants = parse(&value("--ants")?)?,
             "--pheromone-every" => args.pheromone_every = parse(&value("--pheromone-every")?)?,
             "--drive-s" => args.drive_s = parse(&value("--drive-s")?)?,
+            "--repeat" => args.repeat = parse::<usize>(&value("--repeat")?)?.max(1),
             other if !other.starts_with("--") => args.out_dir = PathBuf::from(other),
             other => return Err(format!("unknown flag {other}")),
         }
@@ -71,6 +76,9 @@ fn parse<T: std::str::FromStr>(s: &str) -> Result<T, String> {
 struct Forward<'a> {
     rec: &'a mut dyn Recorder,
     grid: &'a OccupancyGrid,
+    /// Whether the recorder wants the pheromone field at any iteration; if not, the colony is
+    /// told so and spares building it (as a run without recording would).
+    wants_any_pheromone: bool,
     error: Option<RecordError>,
 }
 
@@ -85,6 +93,10 @@ fn to_world(grid: &OccupancyGrid, cells: &[GridCoord]) -> Vec<Point2<f64>> {
 }
 
 impl PlanObserver for Forward<'_> {
+    fn wants_pheromone(&self) -> bool {
+        self.wants_any_pheromone
+    }
+
     fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {
         if self.error.is_some() {
             return;
@@ -124,9 +136,11 @@ fn plan(
         ("ants".to_string(), args.ants.to_string()),
     ];
     let planner = antnav_plan::registry::make_planner("ieaco", &overrides)?;
+    let wants_any_pheromone = (0..args.iterations).any(|k| rec.wants_pheromone(k));
     let mut forward = Forward {
         rec,
         grid,
+        wants_any_pheromone,
         error: None,
     };
     let t0 = Instant::now();
@@ -416,8 +430,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         per_step * PHYSICS_HZ,
         plan_only.plan_s
     );
+    let whole_none = none.plan_s + none.drive_s;
+    let whole_mcap = full.plan_s + full.drive_s + full.finish_s;
     println!(
-        "MCAP recording cost: plan {:+.1} %, drive loop {:+.4} s ({:.2} us per physics step)",
+        "MCAP recording cost: whole run {:+.1} % ({:.3} s -> {:.3} s); plan {:+.1} %; drive loop {:+.4} s ({:.2} us per physics step)",
+        100.0 * (whole_mcap / whole_none - 1.0),
+        whole_none,
+        whole_mcap,
         100.0 * (full.plan_s / none.plan_s - 1.0),
         full.drive_s - none.drive_s,
         1e6 * (full.drive_s - none.drive_s) / full.steps.max(1) as f64
