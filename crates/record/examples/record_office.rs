@@ -296,6 +296,55 @@ fn run(
     })
 }
 
+/// Everything a run needs but the recorder.
+struct World<'a> {
+    raw: &'a OccupancyGrid,
+    inflated: &'a OccupancyGrid,
+    start: (GridCoord, Isometry2<f64>),
+    goal: (GridCoord, Isometry2<f64>),
+    args: &'a Args,
+    meta: &'a RecordMeta,
+}
+
+type MakeRecorder<'a> = dyn Fn(&Path) -> Result<Box<dyn Recorder>, RecordError> + 'a;
+
+impl World<'_> {
+    /// Runs `args.repeat` times with a fresh recorder each (writing `path`, if any) and keeps
+    /// the smallest times.
+    fn timed(
+        &self,
+        make: &MakeRecorder<'_>,
+        path: Option<&Path>,
+        with_drive: bool,
+    ) -> Result<Report, Box<dyn std::error::Error>> {
+        let dummy = PathBuf::new();
+        let path = path.unwrap_or(&dummy);
+        let mut best: Option<Report> = None;
+        for _ in 0..self.args.repeat {
+            let r = run(
+                make(path)?,
+                self.raw,
+                self.inflated,
+                self.start,
+                self.goal,
+                self.args,
+                self.meta,
+                with_drive,
+            )?;
+            best = Some(match best {
+                None => r,
+                Some(b) => Report {
+                    plan_s: b.plan_s.min(r.plan_s),
+                    drive_s: b.drive_s.min(r.drive_s),
+                    finish_s: b.finish_s.min(r.finish_s),
+                    ..r
+                },
+            });
+        }
+        best.ok_or_else(|| "no run".into())
+    }
+}
+
 fn size(path: &Path) -> u64 {
     std::fs::metadata(path).map(|m| m.len()).unwrap_or(0)
 }
@@ -349,114 +398,91 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         PHYSICS_HZ
     );
 
-    let none = run(
-        noop_recorder(),
-        &raw,
-        &inflated,
+    let world = World {
+        raw: &raw,
+        inflated: &inflated,
         start,
         goal,
-        &args,
-        &meta,
-        true,
-    )?;
+        args: &args,
+        meta: &meta,
+    };
+    let none = world.timed(&|_| Ok(noop_recorder()), None, true)?;
     println!(
-        "no recorder:  plan {:.3} s, drive loop {:.4} s ({} steps), path {:.2} m",
+        "no recorder:             plan {:.3} s, drive loop {:.4} s ({} steps), path {:.2} m",
         none.plan_s, none.drive_s, none.steps, none.length_m
     );
-
     let mcap_path = args.out_dir.join("office.mcap");
-    let full = run(
-        mcap_recorder(&mcap_path, &options)?,
-        &raw,
-        &inflated,
-        start,
-        goal,
-        &args,
-        &meta,
-        true,
-    )?;
+    let full = world.timed(&|p| mcap_recorder(p, &options), Some(&mcap_path), true)?;
     println!(
-        "MCAP:         plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
+        "MCAP:                    plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
         full.plan_s,
         full.drive_s,
         full.finish_s,
         size(&mcap_path)
     );
-
-    let plan_path = args.out_dir.join("office_plan.mcap");
-    let plan_only = run(
-        mcap_recorder(&plan_path, &options)?,
-        &raw,
-        &inflated,
-        start,
-        goal,
-        &args,
-        &meta,
-        false,
-    )?;
-    let no_ph_path = args.out_dir.join("office_nopheromone.mcap");
     let no_ph_options = RecordOptions {
         pheromone_every: 0,
         ..options.clone()
     };
-    run(
-        mcap_recorder(&no_ph_path, &no_ph_options)?,
-        &raw,
-        &inflated,
-        start,
-        goal,
-        &args,
-        &meta,
-        false,
+    let no_ph_path = args.out_dir.join("office_nopheromone.mcap");
+    let no_ph = world.timed(
+        &|p| mcap_recorder(p, &no_ph_options),
+        Some(&no_ph_path),
+        true,
     )?;
+    println!(
+        "MCAP without pheromone:  plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
+        no_ph.plan_s,
+        no_ph.drive_s,
+        no_ph.finish_s,
+        size(&no_ph_path)
+    );
+    let plan_path = args.out_dir.join("office_plan.mcap");
+    let plan_only = world.timed(&|p| mcap_recorder(p, &options), Some(&plan_path), false)?;
     let grids = if args.pheromone_every == 0 {
         0
     } else {
         args.iterations.div_ceil(args.pheromone_every)
     };
-    let per_grid = (size(&plan_path) as f64 - size(&no_ph_path) as f64) / grids.max(1) as f64;
+    let per_grid = (size(&mcap_path) as f64 - size(&no_ph_path) as f64) / grids.max(1) as f64;
     let per_step = (size(&mcap_path) as f64 - size(&plan_path) as f64) / full.steps.max(1) as f64;
     println!(
-        "colony alone: {} bytes ({} without pheromone): {:.0} bytes per pheromone grid ({} grids of {} cells)",
+        "colony alone (plan --record): {} bytes, plan {:.3} s",
         size(&plan_path),
-        size(&no_ph_path),
-        per_grid,
-        grids,
-        inflated.len()
-    );
-    println!(
-        "driving adds {:.1} bytes per physics step ({:.0} bytes per simulated second), plan-only run {:.3} s",
-        per_step,
-        per_step * PHYSICS_HZ,
         plan_only.plan_s
     );
-    let whole_none = none.plan_s + none.drive_s;
-    let whole_mcap = full.plan_s + full.drive_s + full.finish_s;
     println!(
-        "MCAP recording cost: whole run {:+.1} % ({:.3} s -> {:.3} s); plan {:+.1} %; drive loop {:+.4} s ({:.2} us per physics step)",
-        100.0 * (whole_mcap / whole_none - 1.0),
-        whole_none,
-        whole_mcap,
-        100.0 * (full.plan_s / none.plan_s - 1.0),
-        full.drive_s - none.drive_s,
-        1e6 * (full.drive_s - none.drive_s) / full.steps.max(1) as f64
+        "size: {:.0} bytes per pheromone grid ({} grids of {} cells); {:.1} bytes per physics step ({:.0} bytes per simulated second)",
+        per_grid,
+        grids,
+        inflated.len(),
+        per_step,
+        per_step * PHYSICS_HZ
     );
+    for (what, r) in [("MCAP", &full), ("MCAP without pheromone", &no_ph)] {
+        let whole_none = none.plan_s + none.drive_s;
+        let whole = r.plan_s + r.drive_s + r.finish_s;
+        println!(
+            "cost of {what}: whole run {:+.1} % ({:.3} s -> {:.3} s); plan {:+.1} %; drive loop {:+.4} s ({:.2} us per physics step)",
+            100.0 * (whole / whole_none - 1.0),
+            whole_none,
+            whole,
+            100.0 * (r.plan_s / none.plan_s - 1.0),
+            r.drive_s - none.drive_s,
+            1e6 * (r.drive_s - none.drive_s) / r.steps.max(1) as f64
+        );
+    }
 
     #[cfg(feature = "rerun")]
     {
         let rrd_path = args.out_dir.join("office.rrd");
-        let rr = run(
-            antnav_record::rerun_recorder(&rrd_path, &options)?,
-            &raw,
-            &inflated,
-            start,
-            goal,
-            &args,
-            &meta,
+        let rr = world.timed(
+            &|p| antnav_record::rerun_recorder(p, &options),
+            Some(&rrd_path),
             true,
         )?;
         println!(
-            "Rerun:        plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
+            "Rerun:                   plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
             rr.plan_s,
             rr.drive_s,
             rr.finish_s,
