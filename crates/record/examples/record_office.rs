@@ -17,6 +17,8 @@
 //! `office_nopheromone.mcap` into OUT_DIR (default `target/record-example`).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use antnav_grid::{GridCoord, OccupancyGrid};
@@ -249,11 +251,85 @@ struct Report {
     finish_s: f64,
     length_m: f64,
     steps: usize,
+    /// Wall time spent inside the recorder's methods (finish included).
+    in_recorder_s: f64,
+}
+
+/// Forwards every call to `inner` and adds the wall time spent in it to `spent_ns`: the
+/// recording's own cost, measured apart from the planner's and the loop's (which vary with
+/// the load of a shared machine far more than the recording costs).
+struct Timed {
+    inner: Box<dyn Recorder>,
+    spent_ns: Arc<AtomicU64>,
+}
+
+impl Timed {
+    fn time<T>(&mut self, f: impl FnOnce(&mut dyn Recorder) -> T) -> T {
+        let t0 = Instant::now();
+        let r = f(self.inner.as_mut());
+        self.spent_ns
+            .fetch_add(t0.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        r
+    }
+}
+
+impl Recorder for Timed {
+    fn meta(&mut self, meta: &RecordMeta) -> Result<(), RecordError> {
+        self.time(|r| r.meta(meta))
+    }
+    fn robot(&mut self, shape: &RobotShape) -> Result<(), RecordError> {
+        self.time(|r| r.robot(shape))
+    }
+    fn map(&mut self, layer: MapLayer, grid: &OccupancyGrid) -> Result<(), RecordError> {
+        self.time(|r| r.map(layer, grid))
+    }
+    fn start_goal(
+        &mut self,
+        start: Isometry2<f64>,
+        goal: Isometry2<f64>,
+    ) -> Result<(), RecordError> {
+        self.time(|r| r.start_goal(start, goal))
+    }
+    fn colony_iteration(&mut self, it: &ColonyIteration<'_>) -> Result<(), RecordError> {
+        self.time(|r| r.colony_iteration(it))
+    }
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        self.inner.wants_pheromone(iteration)
+    }
+    fn path(
+        &mut self,
+        kind: PathKind,
+        time_s: f64,
+        points: &[Point2<f64>],
+    ) -> Result<(), RecordError> {
+        self.time(|r| r.path(kind, time_s, points))
+    }
+    fn cmd_vel(
+        &mut self,
+        time_s: f64,
+        linear_mps: f64,
+        angular_radps: f64,
+    ) -> Result<(), RecordError> {
+        self.time(|r| r.cmd_vel(time_s, linear_mps, angular_radps))
+    }
+    fn robot_sample(&mut self, s: &RobotSample<'_>) -> Result<(), RecordError> {
+        self.time(|r| r.robot_sample(s))
+    }
+    fn metrics(&mut self, time_s: f64, metrics: &serde_json::Value) -> Result<(), RecordError> {
+        self.time(|r| r.metrics(time_s, metrics))
+    }
+    fn finish(self: Box<Self>) -> Result<(), RecordError> {
+        let t0 = Instant::now();
+        let r = self.inner.finish();
+        self.spent_ns
+            .fetch_add(t0.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        r
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
 fn run(
-    mut rec: Box<dyn Recorder>,
+    inner: Box<dyn Recorder>,
     raw: &OccupancyGrid,
     inflated: &OccupancyGrid,
     start: (GridCoord, Isometry2<f64>),
@@ -262,6 +338,11 @@ fn run(
     meta: &RecordMeta,
     with_drive: bool,
 ) -> Result<Report, Box<dyn std::error::Error>> {
+    let spent_ns = Arc::new(AtomicU64::new(0));
+    let mut rec: Box<dyn Recorder> = Box::new(Timed {
+        inner,
+        spent_ns: Arc::clone(&spent_ns),
+    });
     rec.meta(meta)?;
     rec.robot(&RobotShape {
         footprint_robot_m: vec![
@@ -293,6 +374,7 @@ fn run(
         finish_s: t1.elapsed().as_secs_f64(),
         length_m: planned.length_m,
         steps,
+        in_recorder_s: spent_ns.load(Ordering::Relaxed) as f64 * 1e-9,
     })
 }
 
@@ -337,6 +419,7 @@ impl World<'_> {
                     plan_s: b.plan_s.min(r.plan_s),
                     drive_s: b.drive_s.min(r.drive_s),
                     finish_s: b.finish_s.min(r.finish_s),
+                    in_recorder_s: b.in_recorder_s.min(r.in_recorder_s),
                     ..r
                 },
             });
@@ -459,6 +542,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         per_step,
         per_step * PHYSICS_HZ
     );
+    let run_s = none.plan_s + none.drive_s;
+    for (what, r) in [("MCAP", &full), ("MCAP without pheromone", &no_ph)] {
+        println!(
+            "time inside the {what} recorder: {:.4} s = {:.1} % of the run without recording ({:.3} s)",
+            r.in_recorder_s,
+            100.0 * r.in_recorder_s / run_s,
+            run_s
+        );
+    }
     for (what, r) in [("MCAP", &full), ("MCAP without pheromone", &no_ph)] {
         let whole_none = none.plan_s + none.drive_s;
         let whole = r.plan_s + r.drive_s + r.finish_s;
@@ -482,11 +574,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             true,
         )?;
         println!(
-            "Rerun:                   plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes",
+            "Rerun:                   plan {:.3} s, drive loop {:.4} s, finish {:.4} s -> {} bytes; {:.4} s inside the recorder",
             rr.plan_s,
             rr.drive_s,
             rr.finish_s,
-            size(&rrd_path)
+            size(&rrd_path),
+            rr.in_recorder_s
         );
     }
     Ok(())
