@@ -12,6 +12,7 @@ mod maps;
 
 mod movingai;
 mod plan;
+mod record;
 mod robot;
 mod run;
 

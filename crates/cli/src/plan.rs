@@ -90,6 +90,26 @@ pub struct PlanArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    /// Recording of the colony (one planner, one run): `--record FILE.mcap`, `--rerun FILE.rrd`.
+    #[command(flatten)]
+    recording: crate::record::RecordArgs,
+}
+
+/// Feeds a planner's iterations to a run recorder.
+struct RecordPlan<'a> {
+    observer: &'a mut antnav_scenario::RecordingObserver,
+    grid: &'a OccupancyGrid,
+}
+
+impl antnav_plan::PlanObserver for RecordPlan<'_> {
+    fn on_iteration(&mut self, snapshot: &antnav_plan::IterationSnapshot<'_>) {
+        use antnav_scenario::RunObserver;
+        self.observer.on_plan_iteration(snapshot, self.grid);
+    }
+    fn wants_pheromone(&self) -> bool {
+        use antnav_scenario::RunObserver;
+        self.observer.wants_pheromone()
+    }
 }
 
 /// Resolves `--start`/`--start-cell` (or the goal pair) into a cell.
@@ -188,6 +208,29 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         ..MetricsConfig::default()
     };
     let distance = distance_transform(&grid);
+    // The recorder is created before planning, so a bad output path fails before anything runs.
+    let mut recording = if args.recording.any() {
+        if args.planner.len() != 1 || args.runs != 1 {
+            bail!("--record and --rerun record one planner's single run: give one --planner and --runs 1");
+        }
+        let mut files = vec![(args.map.as_path(), "text/plain")];
+        if let Some(r) = &args.robot {
+            files.push((r.as_path(), "application/xml"));
+        }
+        let meta = crate::record::meta(Some(args.seed), &files)?;
+        args.recording.open(&meta)?.map(|recorder| {
+            let mut observer = antnav_scenario::RecordingObserver::new(
+                recorder,
+                &robot,
+                args.recording.pheromone_every > 0,
+            );
+            use antnav_scenario::RunObserver;
+            observer.on_grids(&map, &grid);
+            observer
+        })
+    } else {
+        None
+    };
     let mut planners = Vec::new();
     for name in &args.planner {
         let overrides = overrides_for(name, &args.set)?;
@@ -210,7 +253,34 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         for r in 0..args.runs {
             let seed = args.seed.wrapping_add(r as u64);
             let t0 = Instant::now();
-            let result = planner.plan(&request, seed, &mut NoopObserver);
+            let result = match recording.as_mut() {
+                Some(observer) => planner.plan(
+                    &request,
+                    seed,
+                    &mut RecordPlan {
+                        observer,
+                        grid: &grid,
+                    },
+                ),
+                None => planner.plan(&request, seed, &mut NoopObserver),
+            };
+            if let (Some(observer), Ok(o)) = (recording.as_mut(), &result) {
+                use antnav_scenario::RunObserver;
+                let points: Vec<nalgebra::Point2<f64>> = o
+                    .path
+                    .iter()
+                    .map(|&c| {
+                        let [x, y] = grid.world_from_cell(c);
+                        nalgebra::Point2::new(x, y)
+                    })
+                    .collect();
+                let pose = |p: nalgebra::Point2<f64>| {
+                    nalgebra::Isometry2::new(p.coords, 0.0)
+                };
+                if let (Some(&a), Some(&b)) = (points.first(), points.last()) {
+                    observer.on_paths(&points, &points, &pose(a), &pose(b));
+                }
+            }
             let compute_time_s = t0.elapsed().as_secs_f64();
             if let Err(e @ PlanError::InvalidParameter { .. }) = &result {
                 bail!("planner `{}`: {e}", planner.name());
@@ -246,6 +316,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         ));
     }
 
+    if let Some(observer) = recording {
+        observer.finish().context("finishing the recording")?;
+    }
     if let Some((result, metrics, compute_time_s)) = detail_result {
         let code = match &result {
             Ok(_) => ExitCode::SUCCESS,

@@ -92,6 +92,8 @@ pub struct RunArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    #[command(flatten)]
+    recording: crate::record::RecordArgs,
 }
 
 /// Parses `X,Y[,YAW]` (YAW in rad, or with a `deg`/`rad` suffix).
@@ -207,8 +209,35 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     spec.sim.physics_hz = args.physics_hz;
     spec.timeout_s = args.timeout_s;
     spec.stall_time_s = args.stall_s;
-    let output = antnav_scenario::run(&spec, &mut NoopRunObserver)
-        .with_context(|| format!("antnav run on {}", world_path.display()))?;
+    // Recorders are created before the run, so a bad output path fails before anything runs.
+    let mut files: Vec<(&std::path::Path, &str)> = vec![(world_path.as_path(), "application/toml")];
+    if let Some(r) = &args.robot {
+        files.push((r.as_path(), "application/xml"));
+    }
+    let recorder = if args.recording.any() {
+        args.recording
+            .open(&crate::record::meta(Some(args.seed), &files)?)?
+    } else {
+        None
+    };
+    let output = match recorder {
+        None => antnav_scenario::run(&spec, &mut NoopRunObserver),
+        Some(recorder) => {
+            let mut observer = antnav_scenario::RecordingObserver::new(
+                recorder,
+                &spec.robot,
+                args.recording.pheromone_every > 0,
+            );
+            let output = antnav_scenario::run(&spec, &mut observer);
+            // A run that could not start leaves no recording: the unfinished recorder removes
+            // its temporary file when dropped.
+            if output.is_ok() {
+                observer.finish().context("finishing the recording")?;
+            }
+            output
+        }
+    }
+    .with_context(|| format!("antnav run on {}", world_path.display()))?;
     match args.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
         Format::Text => print_text(&spec, &world_path, &output),

@@ -9,6 +9,7 @@
 //!   the paper's analytic energy (Eq. 24–28), so the analytic E and `ieaco-r`'s R use the robot
 //!   in use rather than typed constants.
 //! - [`PairsFile`] reads the start/goal pairs files of `scenarios/pairs/`.
+//! - [`RecordingObserver`] records a run to MCAP and/or Rerun through `antnav-record`.
 //!
 //! This crate ties the others together and reads the wall clock only to report compute times
 //! (`planning_time_s`, `sim_wall_time_s`, [`StageTimes`]); every other figure follows from the
@@ -18,6 +19,7 @@ pub mod calibrate;
 pub mod energy;
 mod error;
 pub mod pairs;
+pub mod record;
 mod result;
 pub mod run;
 
@@ -25,6 +27,7 @@ pub use calibrate::{CalibrationScript, EnergyCalibration, calibrate};
 pub use energy::{EnergyBasis, PowerParts, RotationThresholds};
 pub use error::ScenarioError;
 pub use pairs::{Pair, PairsFile};
+pub use record::RecordingObserver;
 pub use result::{Outcome, RunResult, StageTimes};
 pub use run::{
     AccelLimits, FootprintChecker, NoopRunObserver, RunObserver, RunOutput, RunSpec,
