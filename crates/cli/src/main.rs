@@ -14,6 +14,7 @@ mod movingai;
 mod plan;
 mod robot;
 mod run;
+mod suite;
 
 /// antnav: IEACO global planning, tracking and simulation for mobile robots.
 #[derive(Debug, Parser)]
@@ -36,6 +37,9 @@ enum Command {
     /// Plan on a world, drive the plan with regulated pure pursuit in the simulator, and report
     /// planned versus executed with measured energy and R.
     Run(run::RunArgs),
+    /// Run a scenario suite in parallel and write results.json, results.csv, report.md and
+    /// SVG plots (or merge shard outputs with --merge).
+    Suite(suite::SuiteArgs),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +65,7 @@ fn main() -> ExitCode {
         Command::Drive(args) => drive::run(args),
         Command::Movingai(args) => movingai::run(args),
         Command::Run(args) => run::run(args),
+        Command::Suite(args) => suite::run(args),
     };
     match result {
         Ok(code) => code,

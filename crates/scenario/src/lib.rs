@@ -9,6 +9,7 @@
 //!   the paper's analytic energy (Eq. 24–28), so the analytic E and `ieaco-r`'s R use the robot
 //!   in use rather than typed constants.
 //! - [`PairsFile`] reads the start/goal pairs files of `scenarios/pairs/`.
+//! - [`suite`] runs scenario suites (`scenarios/*.toml`) into results, reports and plots.
 //!
 //! This crate ties the others together and reads the wall clock only to report compute times
 //! (`planning_time_s`, `sim_wall_time_s`, [`StageTimes`]); every other figure follows from the
@@ -20,6 +21,7 @@ mod error;
 pub mod pairs;
 mod result;
 pub mod run;
+pub mod suite;
 
 pub use calibrate::{CalibrationScript, EnergyCalibration, calibrate};
 pub use energy::{EnergyBasis, PowerParts, RotationThresholds};

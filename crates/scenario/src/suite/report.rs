@@ -1,0 +1,373 @@
+//! `report.md`: the paper's table shapes for plan scenarios, planned versus executed for drive
+//! scenarios, the paper's figures beside ours, and every failure with its reason. Every figure
+//! is computed from the rows of the results set it is given.
+
+use std::fmt::Write;
+
+use antnav_plan::summary::{OPTIMUM_TOLERANCE, Spread};
+
+use super::results::{ResultsSet, Row, ScenarioMeta};
+
+fn f(v: Option<f64>, p: usize) -> String {
+    v.map_or("–".to_string(), |v| format!("{v:.p$}"))
+}
+
+fn worst(values: &[f64]) -> Option<f64> {
+    values.iter().copied().reduce(f64::max)
+}
+
+/// Per-planner figures of a plan scenario (the paper's Tables 4, 6, 7, 9, 11).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanStats {
+    /// Planner.
+    pub planner: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs with a path.
+    pub successes: usize,
+    /// Length spread, m.
+    pub length_m: Option<Spread>,
+    /// Longest length, m.
+    pub worst_m: Option<f64>,
+    /// Runs at the optimum.
+    pub hits: Option<usize>,
+    /// Convergence iteration (first definition) spread.
+    pub convergence: Option<Spread>,
+    /// Turns of the best path (shortest; fewest turns among equals).
+    pub best_turns: Option<usize>,
+    /// Mean compute time, s.
+    pub mean_time_s: Option<f64>,
+}
+
+/// The figures of `planner` over `rows` (rows of one plan scenario).
+pub fn plan_stats(planner: &str, rows: &[&Row]) -> PlanStats {
+    let mine: Vec<&&Row> = rows.iter().filter(|r| r.planner == planner).collect();
+    let lengths: Vec<f64> = mine.iter().filter_map(|r| r.length_m).collect();
+    let conv: Vec<f64> = mine
+        .iter()
+        .filter_map(|r| r.convergence_best_so_far.map(|c| c as f64))
+        .collect();
+    let times: Vec<f64> = mine.iter().filter_map(|r| r.compute_time_s).collect();
+    let mut best: Option<(f64, usize)> = None;
+    for r in &mine {
+        if let (Some(l), Some(t)) = (r.length_m, r.turns)
+            && best.is_none_or(|(bl, bt)| l < bl || (l == bl && t < bt))
+        {
+            best = Some((l, t));
+        }
+    }
+    let optimum = mine.iter().find_map(|r| r.optimum_m);
+    PlanStats {
+        planner: planner.to_string(),
+        runs: mine.len(),
+        successes: lengths.len(),
+        length_m: Spread::of(&lengths),
+        worst_m: worst(&lengths),
+        hits: optimum.map(|o| {
+            lengths
+                .iter()
+                .filter(|&&l| (l - o).abs() <= OPTIMUM_TOLERANCE * o.abs().max(1.0))
+                .count()
+        }),
+        convergence: Spread::of(&conv),
+        best_turns: best.map(|(_, t)| t),
+        mean_time_s: Spread::of(&times).map(|s| s.mean),
+    }
+}
+
+fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
+    let optimum = rows.iter().find_map(|r| r.optimum_m);
+    let _ = writeln!(
+        out,
+        "Map `{}` ({}x{} cells of {} m), {}, {} run(s) per planner from seed {}{}. Dijkstra optimum: {}.\n",
+        meta.world,
+        meta.grid.0,
+        meta.grid.1,
+        meta.grid.2,
+        meta.diagonal,
+        meta.runs,
+        meta.seed,
+        if meta.set.is_empty() {
+            String::new()
+        } else {
+            format!(", overrides `{}`", meta.set.join("`, `"))
+        },
+        f(optimum, 3)
+    );
+    let _ = writeln!(
+        out,
+        "| planner | best (m) | mean (m) | std (m) | worst (m) | hits of optimum | convergence best | convergence mean | turns | mean time (s) | success |"
+    );
+    let _ = writeln!(
+        out,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for p in &meta.planners {
+        let s = plan_stats(p, rows);
+        let l = s.length_m;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{} |",
+            s.planner,
+            f(l.map(|x| x.best), 3),
+            f(l.map(|x| x.mean), 3),
+            f(l.map(|x| x.std), 3),
+            f(s.worst_m, 3),
+            s.hits.map_or("–".into(), |h| format!("{h}/{}", s.runs)),
+            f(s.convergence.map(|c| c.best), 0),
+            f(s.convergence.map(|c| c.mean), 1),
+            s.best_turns.map_or("–".into(), |t| t.to_string()),
+            f(s.mean_time_s, 4),
+            s.successes,
+            s.runs
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nConvergence: the first iteration at which the best-so-far length reaches its final value (colonies only); std is the sample deviation (n − 1); turns are those of the best path.\n"
+    );
+    if !meta.paper.is_empty() {
+        let _ = writeln!(
+            out,
+            "The paper's {} beside ours (gap = ours − paper):\n",
+            meta.table.as_deref().unwrap_or("figures")
+        );
+        let _ = writeln!(
+            out,
+            "| planner | paper best | ours best | gap | paper mean | ours mean | gap | paper convergence | ours (mean) | paper turns | ours |"
+        );
+        let _ = writeln!(
+            out,
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        );
+        for pr in &meta.paper {
+            let ours = meta
+                .planners
+                .contains(&pr.planner)
+                .then(|| plan_stats(&pr.planner, rows));
+            match ours {
+                None => {
+                    let _ = writeln!(
+                        out,
+                        "| {} | {} | not available yet | | {} | not available yet | | {} | not available yet | {} | not available yet |",
+                        pr.planner,
+                        f(pr.best_m, 3),
+                        f(pr.mean_m, 3),
+                        f(pr.convergence, 1),
+                        f(pr.turns, 0)
+                    );
+                }
+                Some(s) => {
+                    let ob = s.length_m.map(|l| l.best);
+                    let om = s.length_m.map(|l| l.mean);
+                    let gap = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                        (Some(a), Some(b)) => format!("{:+.3}", a - b),
+                        _ => "–".into(),
+                    };
+                    let _ = writeln!(
+                        out,
+                        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                        pr.planner,
+                        f(pr.best_m, 3),
+                        f(ob, 3),
+                        gap(ob, pr.best_m),
+                        f(pr.mean_m, 3),
+                        f(om, 3),
+                        gap(om, pr.mean_m),
+                        f(pr.convergence, 1),
+                        f(s.convergence.map(|c| c.mean), 1),
+                        f(pr.turns, 0),
+                        s.best_turns.map_or("–".into(), |t| t.to_string())
+                    );
+                }
+            }
+        }
+        let _ = writeln!(out);
+    }
+    if let Some(note) = &meta.note {
+        let _ = writeln!(out, "{note}\n");
+    }
+}
+
+fn pct_err(measured: f64, analytic: Option<f64>) -> String {
+    match analytic {
+        Some(a) if measured != 0.0 => format!("{:+.1}%", 100.0 * (a - measured) / measured),
+        _ => "–".into(),
+    }
+}
+
+fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
+    let _ = writeln!(
+        out,
+        "Pairs/world `{}` (grid {}x{} cells of {} m), {}, post-processing {}, {} run(s) from seed {}.\n",
+        meta.world,
+        meta.grid.0,
+        meta.grid.1,
+        meta.grid.2,
+        meta.diagonal,
+        meta.post,
+        meta.runs,
+        meta.seed
+    );
+    let _ = writeln!(
+        out,
+        "| planner | pair | seed | outcome | planned (m) | executed (m) | cross-track mean / max (m) | travel (s) | rotation (s) | E measured (J) | E analytic (J) | E error | R measured | R analytic |"
+    );
+    let _ = writeln!(
+        out,
+        "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for r in rows {
+        match &r.drive {
+            Some(d) => {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {:.3} | {} / {} | {:.1} | {:.1} | {:.2} | {} | {} | {} | {} |",
+                    r.planner,
+                    r.pair.as_deref().unwrap_or("–"),
+                    r.seed,
+                    d.outcome,
+                    f(d.planned_length_m, 3),
+                    d.executed_length_m,
+                    f(d.cross_track_mean_m, 3),
+                    f(d.cross_track_max_m, 3),
+                    d.travel_time_s,
+                    d.rotation_time_s,
+                    d.energy_j,
+                    f(d.e_analytic_j, 2),
+                    pct_err(d.energy_j, d.e_analytic_j),
+                    f(d.r_measured, 3),
+                    f(d.r_analytic, 3)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | error | – | – | – | – | – | – | – | – | – | – |",
+                    r.planner,
+                    r.pair.as_deref().unwrap_or("–"),
+                    r.seed
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\nPer planner (means over the runs that reached the goal):\n"
+    );
+    let _ = writeln!(
+        out,
+        "| planner | reached | planned (m) | executed (m) | cross-track mean (m) | travel (s) | E measured (J) | E analytic (J) | R measured | R analytic |"
+    );
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for p in &meta.planners {
+        let mine: Vec<_> = rows.iter().filter(|r| &r.planner == p).collect();
+        let ok: Vec<_> = mine
+            .iter()
+            .filter_map(|r| r.drive.as_ref().filter(|d| d.reached_goal))
+            .collect();
+        let mean = |g: &dyn Fn(&super::results::DriveFields) -> Option<f64>| {
+            let v: Vec<f64> = ok.iter().filter_map(|d| g(d)).collect();
+            Spread::of(&v).map(|s| s.mean)
+        };
+        let _ = writeln!(
+            out,
+            "| {p} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            ok.len(),
+            mine.len(),
+            f(mean(&|d| d.planned_length_m), 3),
+            f(mean(&|d| Some(d.executed_length_m)), 3),
+            f(mean(&|d| d.cross_track_mean_m), 3),
+            f(mean(&|d| Some(d.travel_time_s)), 1),
+            f(mean(&|d| Some(d.energy_j)), 2),
+            f(mean(&|d| d.e_analytic_j), 2),
+            f(mean(&|d| d.r_measured), 3),
+            f(mean(&|d| d.r_analytic), 3)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nE error = (analytic − measured) / measured. R (Eq. 31) measured takes the executed length, S, measured E and travel time; analytic takes the planned path and the calibrated Eq. 24–28.\n"
+    );
+    if let Some(note) = &meta.note {
+        let _ = writeln!(out, "{note}\n");
+    }
+}
+
+/// The markdown report of `results`; `plots` lists the plot files (relative to the report)
+/// of each scenario, by scenario name.
+pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# Suite `{}`\n", results.suite);
+    if let Some(d) = &results.description {
+        let _ = writeln!(out, "{d}\n");
+    }
+    let ok = results.rows.iter().filter(|r| r.ok).count();
+    let _ = writeln!(
+        out,
+        "Suite file `{}`: {} scenario(s), {} job(s), {} succeeded, {} failed; jobs' wall time {:.1} s.\n",
+        results.suite_file,
+        results.scenarios.len(),
+        results.rows.len(),
+        ok,
+        results.rows.len() - ok,
+        results.wall_time_s
+    );
+    for meta in &results.scenarios {
+        let rows: Vec<&Row> = results
+            .rows
+            .iter()
+            .filter(|r| r.scenario == meta.name)
+            .collect();
+        let _ = writeln!(
+            out,
+            "## {} ({}{})\n",
+            meta.name,
+            meta.kind,
+            meta.table
+                .as_ref()
+                .map(|t| format!(", the paper's {t}"))
+                .unwrap_or_default()
+        );
+        if meta.kind == "plan" {
+            plan_section(&mut out, meta, &rows);
+        } else {
+            drive_section(&mut out, meta, &rows);
+        }
+        if let Some((_, files)) = plots.iter().find(|(n, _)| n == &meta.name) {
+            for file in files {
+                let _ = writeln!(out, "![{file}]({file})\n");
+            }
+        }
+        if meta.record {
+            let _ = writeln!(
+                out,
+                "Marked for recording (`record = true`): recordings are not written by the suite runner yet.\n"
+            );
+        }
+    }
+    let _ = writeln!(out, "## Failures\n");
+    let failed: Vec<&Row> = results.rows.iter().filter(|r| !r.ok).collect();
+    if failed.is_empty() {
+        let _ = writeln!(out, "None: every run succeeded.");
+    } else {
+        let _ = writeln!(out, "| scenario | planner | pair | seed | reason |");
+        let _ = writeln!(out, "|---|---|---|---:|---|");
+        for r in failed {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                r.scenario,
+                r.planner,
+                r.pair.as_deref().unwrap_or("–"),
+                r.seed,
+                r.error
+                    .as_deref()
+                    .unwrap_or("?")
+                    .replace('|', "\\|")
+                    .replace('\n', " ")
+            );
+        }
+    }
+    out
+}
