@@ -4,6 +4,11 @@
 //! - `movingai [DIR]`: `antnav movingai` on every `.scen` in DIR (default
 //!   `../shared/bench-data/movingai`); fails unless every scenario matches its optimal length.
 //! - `bench`: the criterion benchmarks of every crate that has them.
+//! - `suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record]`: `antnav suite` on
+//!   `scenarios/NAME.toml` (default `default`), output under `target/antnav/<suite>/` (a shard
+//!   under `target/antnav/<suite>/shard-k-of-n/`).
+//! - `merge DIR... [--out DIR]`: joins shard outputs into one results set, report and plots
+//!   (default output: the first shard folder's parent).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,8 +20,12 @@ fn main() -> Result<()> {
     match args.first().map(String::as_str) {
         Some("movingai") => movingai(args.get(1).map(PathBuf::from)),
         Some("bench") => bench(&args[1..]),
-        Some(other) => bail!("unknown xtask `{other}` (expected: movingai, bench)"),
-        None => bail!("usage: cargo xtask <movingai [DIR] | bench [CRATE...]>"),
+        Some("suite") => suite(&args[1..]),
+        Some("merge") => merge(&args[1..]),
+        Some(other) => bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge)"),
+        None => bail!(
+            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR]>"
+        ),
     }
 }
 
@@ -101,4 +110,102 @@ fn bench(crates: &[String]) -> Result<()> {
         run(cargo().args(["bench", "--package", krate]))?;
     }
     Ok(())
+}
+
+/// The suite file for `name`: a path when it names an existing file or ends in `.toml`,
+/// otherwise `scenarios/<name>.toml`.
+fn suite_file(name: &str) -> PathBuf {
+    let as_path = PathBuf::from(name);
+    if as_path.is_file() || name.ends_with(".toml") {
+        std::env::current_dir()
+            .map(|d| d.join(&as_path))
+            .unwrap_or(as_path)
+    } else {
+        project_root()
+            .join("scenarios")
+            .join(format!("{name}.toml"))
+    }
+}
+
+fn suite(args: &[String]) -> Result<()> {
+    let mut name = "default".to_string();
+    let mut pass = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            flag @ ("--runs" | "--jobs" | "--shard") => {
+                let value = args
+                    .get(i + 1)
+                    .with_context(|| format!("{flag} needs a value"))?;
+                pass.push(flag.to_string());
+                pass.push(value.clone());
+                i += 2;
+            }
+            "--record" => {
+                pass.push("--record".into());
+                i += 1;
+            }
+            other if other.starts_with("--") => {
+                bail!("unknown flag `{other}` (expected --runs, --jobs, --shard, --record)")
+            }
+            other => {
+                name = other.to_string();
+                i += 1;
+            }
+        }
+    }
+    let file = suite_file(&name);
+    let antnav = release_binary()?;
+    let t0 = std::time::Instant::now();
+    run(Command::new(&antnav)
+        .current_dir(project_root())
+        .arg("suite")
+        .arg(&file)
+        .args(&pass))?;
+    println!(
+        "suite wall time after the build: {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn merge(args: &[String]) -> Result<()> {
+    let mut dirs = Vec::new();
+    let mut out = None;
+    let mut i = 0;
+    while i < args.len() {
+        if args[i] == "--out" {
+            out = Some(PathBuf::from(
+                args.get(i + 1).context("--out needs a folder")?,
+            ));
+            i += 2;
+        } else {
+            dirs.push(PathBuf::from(&args[i]));
+            i += 1;
+        }
+    }
+    let Some(first) = dirs.first() else {
+        bail!("usage: cargo xtask merge DIR... [--out DIR]");
+    };
+    let out = match out {
+        Some(o) => o,
+        None => first
+            .canonicalize()
+            .with_context(|| format!("{}", first.display()))?
+            .parent()
+            .map(Path::to_path_buf)
+            .context("the shard folder has no parent; give --out")?,
+    };
+    let antnav = release_binary()?;
+    run(Command::new(&antnav)
+        .current_dir(project_root())
+        .arg("suite")
+        .arg("--out")
+        .arg(&out)
+        .arg("--merge")
+        .args(dirs.iter().map(|d| {
+            std::env::current_dir()
+                .map(|c| c.join(d))
+                .unwrap_or_else(|_| d.clone())
+        })))
 }

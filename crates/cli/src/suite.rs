@@ -16,8 +16,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 /// Flags of `antnav suite`.
 #[derive(Debug, clap::Args)]
 pub struct SuiteArgs {
-    /// The suite file (`scenarios/*.toml`).
-    file: PathBuf,
+    /// The suite file (`scenarios/*.toml`); not with `--merge`.
+    #[arg(required_unless_present = "merge")]
+    file: Option<PathBuf>,
     /// Runs per planner and query, replacing every scenario's `runs`.
     #[arg(long)]
     runs: Option<usize>,
@@ -30,13 +31,21 @@ pub struct SuiteArgs {
     /// Output folder (default `target/antnav/<suite name>` under the current folder).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Mark every scenario's runs for recording (carried in the results).
+    #[arg(long)]
+    record: bool,
     /// Instead of running, merge these shard output folders into `--out`.
     #[arg(long, value_name = "DIR", num_args = 1..)]
     merge: Vec<PathBuf>,
 }
 
-fn prepared(file: &std::path::Path, runs: Option<usize>) -> Result<Prepared> {
-    let suite = SuiteFile::from_file(file)?;
+fn prepared(file: &std::path::Path, runs: Option<usize>, record: bool) -> Result<Prepared> {
+    let mut suite = SuiteFile::from_file(file)?;
+    if record {
+        for s in &mut suite.scenarios {
+            s.record = true;
+        }
+    }
     let robot = crate::robot::load_robot(None)?;
     Ok(prepare(suite, &robot, runs)?)
 }
@@ -46,12 +55,13 @@ pub fn run(args: &SuiteArgs) -> Result<ExitCode> {
     if !args.merge.is_empty() {
         let merged = suite::merge(&args.merge)?;
         let out = args.out.clone().context("--merge needs --out")?;
-        let p = prepared(std::path::Path::new(&merged.suite_file), None).with_context(|| {
-            format!(
-                "re-reading the suite file {} for the plots",
-                merged.suite_file
-            )
-        })?;
+        let p =
+            prepared(std::path::Path::new(&merged.suite_file), None, false).with_context(|| {
+                format!(
+                    "re-reading the suite file {} for the plots",
+                    merged.suite_file
+                )
+            })?;
         write(&merged, &p, &out)?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -61,7 +71,8 @@ pub fn run(args: &SuiteArgs) -> Result<ExitCode> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let prepared = prepared(&args.file, args.runs)?;
+    let file = args.file.as_deref().context("a suite file is required")?;
+    let prepared = prepared(file, args.runs, args.record)?;
     let total = prepared
         .jobs
         .iter()

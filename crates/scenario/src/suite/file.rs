@@ -25,6 +25,7 @@
 //! pairs = "pairs/office.toml"      # names its world; or world = ".." with start_m/goal_m
 //! planners = ["ieaco", "astar"]
 //! post = "smooth"                  # off | shortcut | smooth
+//! only = ["a-to-e", "b-to-d"]     # optional: these pairs of the file only
 //! record = true                    # carried in the results; recordings are written elsewhere
 //! ```
 //! Unknown keys and bad values are errors naming the file, line and key ([`SuiteError::File`]).
@@ -185,6 +186,10 @@ pub struct ScenarioDef {
     pub paper: Vec<PaperRow>,
     /// A sentence on the comparison with the paper (printed under the table).
     pub note: Option<String>,
+    /// With a pairs file: drive only these pairs (`None`: every pair).
+    pub only: Option<Vec<String>>,
+    /// Line of the only key.
+    pub only_line: Line,
 }
 
 impl ScenarioDef {
@@ -246,6 +251,7 @@ struct RawScenario {
     table: Option<String>,
     paper: Option<Vec<PaperRow>>,
     note: Option<String>,
+    only: Option<Spanned<Vec<String>>>,
 }
 
 /// 1-based line of byte `offset` in `text`.
@@ -453,6 +459,15 @@ impl SuiteFile {
                     ));
                 }
             }
+            if let Some(o) = &s.only
+                && !matches!(source, MapSource::Pairs(_))
+            {
+                return Err(err(
+                    o.span(),
+                    "only",
+                    "`only` selects pairs of a pairs file".into(),
+                ));
+            }
             let yaw = |v: &Option<Spanned<f64>>, key: &str| -> Result<Option<f64>, SuiteError> {
                 match v {
                     Some(s) if kind == ScenarioKind::Plan => Err(err(
@@ -617,6 +632,8 @@ impl SuiteFile {
                 table: s.table,
                 paper: s.paper.unwrap_or_default(),
                 note: s.note,
+                only_line: s.only.as_ref().map_or(0, |o| line_of(text, o.span().start)),
+                only: s.only.map(|o| o.into_inner()),
             });
         }
         Ok(Self {

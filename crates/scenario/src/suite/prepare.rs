@@ -260,8 +260,20 @@ pub fn prepare(
                                 p.display()
                             )));
                         };
-                        let queries = pairs
-                            .pairs
+                        let mut chosen = pairs.pairs;
+                        if let Some(only) = &def.only {
+                            for name in only {
+                                if !chosen.iter().any(|q| &q.name == name) {
+                                    return Err(fail(
+                                        def.only_line,
+                                        "only",
+                                        format!("{}: no pair `{name}`", p.display()),
+                                    ));
+                                }
+                            }
+                            chosen.retain(|q| only.contains(&q.name));
+                        }
+                        let queries = chosen
                             .into_iter()
                             .map(|q| Query {
                                 pair: Some(q.name),
