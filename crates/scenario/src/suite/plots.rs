@@ -14,6 +14,15 @@ use plotters::prelude::*;
 use super::SuiteError;
 use super::results::{ResultsSet, Row, ScenarioMeta};
 
+/// A point of a plot, in its axes' units.
+type Xy = (f64, f64);
+
+/// A polyline over a map: legend label (empty: none), colour index, points (m), width (px).
+type MapLine = (String, usize, Vec<Xy>, u32);
+
+/// A curve: legend label, colour index, points.
+type Curve = (String, usize, Vec<Xy>);
+
 /// Plot size, px.
 const SIZE_PX: (u32, u32) = (900, 760);
 
@@ -131,8 +140,8 @@ fn map_plot(
     path: &Path,
     title: &str,
     grid: &OccupancyGrid,
-    lines: &[(String, usize, Vec<(f64, f64)>, u32)],
-    endpoints: &[((f64, f64), (f64, f64))],
+    lines: &[MapLine],
+    endpoints: &[(Xy, Xy)],
 ) -> Result<(), SuiteError> {
     let e = plot_err(path);
     let (xr, yr) = grid_extent(grid);
@@ -165,13 +174,14 @@ fn map_plot(
     for (label, c, pts, width) in lines {
         let col = colour(*c);
         let wdt = *width;
-        chart
+        let drawn = chart
             .draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(wdt)))
-            .map_err(|x| e(format!("{x:?}")))?
-            .label(label.as_str())
-            .legend(move |(x, y)| {
+            .map_err(|x| e(format!("{x:?}")))?;
+        if !label.is_empty() {
+            drawn.label(label.as_str()).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(wdt))
             });
+        }
     }
     for (s, g) in endpoints {
         chart
@@ -197,7 +207,7 @@ fn curves_plot(
     title: &str,
     x_desc: &str,
     y_desc: &str,
-    series: &[(String, usize, Vec<(f64, f64)>)],
+    series: &[Curve],
 ) -> Result<(), SuiteError> {
     let e = plot_err(path);
     let all = series.iter().flat_map(|s| s.2.iter());
@@ -310,12 +320,7 @@ pub fn draw_all(
                     .collect();
                 let ends: Vec<_> = best
                     .first()
-                    .and_then(|(_, r)| {
-                        Some((
-                            (*r.path_world_m.first()?).into(),
-                            (*r.path_world_m.last()?).into(),
-                        ))
-                    })
+                    .and_then(|(_, r)| Some((*r.path_world_m.first()?, *r.path_world_m.last()?)))
                     .map(|(s, g): ([f64; 2], [f64; 2])| vec![((s[0], s[1]), (g[0], g[1]))])
                     .unwrap_or_default();
                 let (name, path) = file("paths");
@@ -352,9 +357,7 @@ pub fn draw_all(
             let mut ends = Vec::new();
             for r in rows.iter().filter(|r| r.run == 0) {
                 let i = planner_index(&r.planner);
-                let first_of_planner = !lines
-                    .iter()
-                    .any(|(_, c, _, _): &(String, usize, Vec<(f64, f64)>, u32)| *c == i);
+                let first_of_planner = !lines.iter().any(|(_, c, _, _): &MapLine| *c == i);
                 let tag = |what: &str| {
                     if first_of_planner {
                         format!("{} {what}", r.planner)

@@ -11,31 +11,54 @@ use crate::RunResult;
 
 /// The `RunResult` keys of a drive run (same names, same meaning; see [`RunResult`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[allow(missing_docs)]
 pub struct DriveFields {
+    /// How the run ended (`reached`, `collision`, `timeout`, `stalled`, `no_path`).
     pub outcome: String,
+    /// Whether the goal checker passed.
     pub reached_goal: bool,
+    /// Simulation steps with a contact (0 or 1).
     pub contacts: u64,
+    /// Length of the post-processed path, m.
     pub planned_length_m: Option<f64>,
+    /// Length travelled by the base origin, m.
     pub executed_length_m: f64,
+    /// Mean distance from the planned path, m.
     pub cross_track_mean_m: Option<f64>,
+    /// Root mean square of the same, m.
     pub cross_track_rms_m: Option<f64>,
+    /// Largest value of the same, m.
     pub cross_track_max_m: Option<f64>,
+    /// Simulated driving time, s.
     pub travel_time_s: f64,
+    /// Simulated time turning in place, s.
     pub rotation_time_s: f64,
+    /// Turns of the planned path.
     pub turns_planned: Option<usize>,
+    /// Turns of the executed trajectory.
     pub turns_executed: usize,
+    /// Smallest footprint clearance from the true shapes, m.
     pub min_clearance_m: f64,
+    /// Measured energy on the run's basis, J.
     pub energy_j: f64,
+    /// Part of `energy_j` drawn while not turning in place, J.
     pub energy_translate_j: f64,
+    /// Part of `energy_j` drawn while turning in place, J.
     pub energy_rotate_j: f64,
+    /// Servo energy above standby, J.
     pub energy_motion_j: f64,
+    /// Servo standby energy, J.
     pub energy_standby_j: f64,
+    /// Other electronics' energy, J.
     pub energy_baseline_j: f64,
+    /// Analytic energy of the planned path (Eq. 24-28, calibrated), J.
     pub e_analytic_j: Option<f64>,
+    /// Objective R (Eq. 31) with the analytic terms.
     pub r_analytic: Option<f64>,
+    /// Objective R (Eq. 31) with the measured terms.
     pub r_measured: Option<f64>,
+    /// Wall time of planning, s (a timing field).
     pub planning_time_s: f64,
+    /// Wall time of tracking and simulation, s (a timing field).
     pub sim_wall_time_s: f64,
 }
 
