@@ -155,6 +155,10 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
                         row.error = Some(format!("{}: {}", r.outcome, out.detail));
                     }
                     row.drive = Some(DriveFields::from(r));
+                    if let Some(p) = &out.processed {
+                        row.length_m = Some(p.before.length_m);
+                        row.turns = Some(p.before.turns);
+                    }
                     row.path_world_m = out
                         .processed
                         .as_ref()
@@ -204,6 +208,7 @@ pub fn scenario_meta(prepared: &Prepared) -> Vec<ScenarioMeta> {
                 grid: (sc.grid.width(), sc.grid.height(), sc.grid.resolution_m()),
                 table: d.table.clone(),
                 paper: d.paper.clone(),
+                paper_optimum_m: d.paper_optimum_m,
                 note: d.note.clone(),
             }
         })
@@ -255,6 +260,7 @@ pub fn run_jobs(
         shard: shard.map(|s| [s.k, s.n]),
         wall_time_s: t0.elapsed().as_secs_f64(),
         scenarios: scenario_meta(prepared),
+        skipped: prepared.skipped.clone(),
         rows,
     })
 }

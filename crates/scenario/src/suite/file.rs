@@ -17,6 +17,7 @@
 //! runs = 10
 //! seed = 1                         # run r (from 0) plans with seed + r
 //! table = "Table 4"                # optional: the paper's table this reproduces
+//! paper_optimum_m = 29.799         # optional: the optimum of the paper's own map
 //! paper = [{ planner = "ieaco", best_m = 29.799, mean_m = 29.799, convergence = 9, turns = 2 }]
 //!
 //! [[scenario]]
@@ -26,6 +27,7 @@
 //! planners = ["ieaco", "astar"]
 //! post = "smooth"                  # off | shortcut | smooth
 //! only = ["a-to-e", "b-to-d"]     # optional: these pairs of the file only
+//! optional = true                  # skip with a note when the file is missing
 //! record = true                    # carried in the results; recordings are written elsewhere
 //! ```
 //! Unknown keys and bad values are errors naming the file, line and key ([`SuiteError::File`]).
@@ -110,8 +112,10 @@ pub struct PaperRow {
     pub mean_m: Option<f64>,
     /// The paper's standard deviation of the length, m.
     pub std_m: Option<f64>,
-    /// The paper's convergence iteration.
+    /// The paper's convergence iteration (best over its runs, or its only figure).
     pub convergence: Option<f64>,
+    /// The paper's mean convergence iteration, where it gives one.
+    pub convergence_mean: Option<f64>,
     /// The paper's turns.
     pub turns: Option<f64>,
 }
@@ -186,6 +190,11 @@ pub struct ScenarioDef {
     pub paper: Vec<PaperRow>,
     /// A sentence on the comparison with the paper (printed under the table).
     pub note: Option<String>,
+    /// The optimum of the paper's own map, m (its gaps are taken against it).
+    pub paper_optimum_m: Option<f64>,
+    /// When the map, world or pairs file is missing, skip the scenario with a note instead of
+    /// failing (data outside the repository, such as `../shared/bench-data`).
+    pub optional: bool,
     /// With a pairs file: drive only these pairs (`None`: every pair).
     pub only: Option<Vec<String>>,
     /// Line of the only key.
@@ -252,6 +261,8 @@ struct RawScenario {
     paper: Option<Vec<PaperRow>>,
     note: Option<String>,
     only: Option<Spanned<Vec<String>>>,
+    paper_optimum_m: Option<Spanned<f64>>,
+    optional: Option<bool>,
 }
 
 /// 1-based line of byte `offset` in `text`.
@@ -632,6 +643,13 @@ impl SuiteFile {
                 table: s.table,
                 paper: s.paper.unwrap_or_default(),
                 note: s.note,
+                paper_optimum_m: match &s.paper_optimum_m {
+                    Some(v) if !(v.get_ref().is_finite() && *v.get_ref() > 0.0) => {
+                        return Err(err(v.span(), "paper_optimum_m", "a positive length".into()));
+                    }
+                    v => v.as_ref().map(|v| *v.get_ref()),
+                },
+                optional: s.optional.unwrap_or(false),
                 only_line: s.only.as_ref().map_or(0, |o| line_of(text, o.span().start)),
                 only: s.only.map(|o| o.into_inner()),
             });

@@ -94,6 +94,8 @@ pub struct Prepared {
     pub scenarios: Vec<PreparedScenario>,
     /// Every job, in order: scenario, query, planner, run.
     pub jobs: Vec<Job>,
+    /// Optional scenarios left out, with the reason.
+    pub skipped: Vec<(String, String)>,
 }
 
 /// Reads a grid file by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml`
@@ -111,6 +113,40 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid, String> {
             .and_then(|w| w.rasterise())
             .map_err(|e| e.to_string()),
         _ => matrix::read_matrix(path).map_err(|e| e.to_string()),
+    }
+}
+
+/// The first file `def` needs that does not exist (its source, or the world its pairs file
+/// names).
+fn missing_file(def: &ScenarioDef) -> Option<std::path::PathBuf> {
+    let path = def.source.path();
+    if !path.is_file() {
+        return Some(path.to_path_buf());
+    }
+    if let MapSource::Pairs(p) = &def.source
+        && let Ok(pairs) = PairsFile::from_file(p)
+        && let Some(w) = pairs.world
+        && !w.is_file()
+    {
+        return Some(w);
+    }
+    None
+}
+
+/// Reads a world to drive in: a world file (`.toml`), or a ROS map_server map (`.yaml`) whose
+/// occupied and unknown cells become obstacles at its own resolution.
+pub fn load_world(path: &Path) -> Result<World, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    match ext.as_str() {
+        "yaml" | "yml" => {
+            let grid = ros::read_map_yaml(path).map_err(|e| e.to_string())?;
+            World::from_grid(&grid, grid.resolution_m()).map_err(|e| e.to_string())
+        }
+        _ => World::from_file(path).map_err(|e| e.to_string()),
     }
 }
 
@@ -159,7 +195,18 @@ pub fn prepare(
     let mut scenarios = Vec::with_capacity(suite.scenarios.len());
     let mut jobs = Vec::new();
     let mut calibrated: Vec<(Option<std::path::PathBuf>, MetricsConfig)> = Vec::new();
-    for (si, def) in suite.scenarios.iter().enumerate() {
+    let mut skipped = Vec::new();
+    for def in &suite.scenarios {
+        if def.optional
+            && let Some(missing) = missing_file(def)
+        {
+            skipped.push((
+                def.name.clone(),
+                format!("{}: no such file", missing.display()),
+            ));
+            continue;
+        }
+        let si = scenarios.len();
         let mut def = def.clone();
         if let Some(r) = runs {
             def.runs = r;
@@ -316,7 +363,7 @@ pub fn prepare(
                         world_path.display()
                     )));
                 }
-                let world = World::from_file(&world_path).map_err(|e| source_err(e.to_string()))?;
+                let world = load_world(&world_path).map_err(source_err)?;
                 for q in &queries {
                     for (which, p, line) in [
                         ("start", q.start_m, def.start_line),
@@ -410,5 +457,6 @@ pub fn prepare(
         suite,
         scenarios,
         jobs,
+        skipped,
     })
 }

@@ -96,7 +96,7 @@ fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
     );
     let _ = writeln!(
         out,
-        "| planner | best (m) | mean (m) | std (m) | worst (m) | hits of optimum | convergence best | convergence mean | turns | mean time (s) | success |"
+        "| planner | best (m) | mean (m) | std (m) | worst (m) | hits of optimum | convergence best | convergence mean | turns | mean time (ms) | success |"
     );
     let _ = writeln!(
         out,
@@ -117,7 +117,7 @@ fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
             f(s.convergence.map(|c| c.best), 0),
             f(s.convergence.map(|c| c.mean), 1),
             s.best_turns.map_or("–".into(), |t| t.to_string()),
-            f(s.mean_time_s, 4),
+            f(s.mean_time_s.map(|t| 1e3 * t), 2),
             s.successes,
             s.runs
         );
@@ -127,66 +127,154 @@ fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
         "\nConvergence: the first iteration at which the best-so-far length reaches its final value (colonies only); std is the sample deviation (n − 1); turns are those of the best path.\n"
     );
     if !meta.paper.is_empty() {
-        let _ = writeln!(
-            out,
-            "The paper's {} beside ours (gap = ours − paper):\n",
-            meta.table.as_deref().unwrap_or("figures")
-        );
-        let _ = writeln!(
-            out,
-            "| planner | paper best | ours best | gap | paper mean | ours mean | gap | paper convergence | ours (mean) | paper turns | ours |"
-        );
-        let _ = writeln!(
-            out,
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-        );
-        for pr in &meta.paper {
-            let ours = meta
-                .planners
-                .contains(&pr.planner)
-                .then(|| plan_stats(&pr.planner, rows));
-            match ours {
-                None => {
-                    let _ = writeln!(
-                        out,
-                        "| {} | {} | not available yet | | {} | not available yet | | {} | not available yet | {} | not available yet |",
-                        pr.planner,
-                        f(pr.best_m, 3),
-                        f(pr.mean_m, 3),
-                        f(pr.convergence, 1),
-                        f(pr.turns, 0)
-                    );
-                }
-                Some(s) => {
-                    let ob = s.length_m.map(|l| l.best);
-                    let om = s.length_m.map(|l| l.mean);
-                    let gap = |a: Option<f64>, b: Option<f64>| match (a, b) {
-                        (Some(a), Some(b)) => format!("{:+.3}", a - b),
-                        _ => "–".into(),
-                    };
-                    let _ = writeln!(
-                        out,
-                        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                        pr.planner,
-                        f(pr.best_m, 3),
-                        f(ob, 3),
-                        gap(ob, pr.best_m),
-                        f(pr.mean_m, 3),
-                        f(om, 3),
-                        gap(om, pr.mean_m),
-                        f(pr.convergence, 1),
-                        f(s.convergence.map(|c| c.mean), 1),
-                        f(pr.turns, 0),
-                        s.best_turns.map_or("–".into(), |t| t.to_string())
-                    );
-                }
-            }
-        }
-        let _ = writeln!(out);
+        paper_plan_table(out, meta, rows, optimum);
     }
     if let Some(note) = &meta.note {
         let _ = writeln!(out, "{note}\n");
     }
+}
+
+/// `100 (value − optimum) / optimum`.
+fn gap_pct(value: Option<f64>, optimum: Option<f64>) -> String {
+    match (value, optimum) {
+        (Some(v), Some(o)) if o > 0.0 => format!("{:+.1}%", 100.0 * (v - o) / o),
+        _ => "–".into(),
+    }
+}
+
+/// The paper's rows beside ours. Our maps are not the paper's, so lengths are also compared
+/// through each map's own optimum (the paper's `paper_optimum_m`, our Dijkstra's).
+fn paper_plan_table(out: &mut String, meta: &ScenarioMeta, rows: &[&Row], optimum: Option<f64>) {
+    let _ = writeln!(
+        out,
+        "The paper's {} beside ours. Lengths differ with the map; \"vs optimum\" is each best length against its own map's optimum (paper: {} m; ours: Dijkstra's, {} m).\n",
+        meta.table.as_deref().unwrap_or("figures"),
+        f(meta.paper_optimum_m, 3),
+        f(optimum, 3)
+    );
+    let _ = writeln!(
+        out,
+        "| planner | paper best (m) | ours best (m) | paper mean (m) | ours mean (m) | paper best vs optimum | ours best vs optimum | paper convergence (best / mean) | ours (best / mean) | paper turns | ours turns |"
+    );
+    let _ = writeln!(
+        out,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for pr in &meta.paper {
+        let pc = format!("{} / {}", f(pr.convergence, 0), f(pr.convergence_mean, 1));
+        if !meta.planners.contains(&pr.planner) {
+            let _ = writeln!(
+                out,
+                "| {} | {} | not available yet | {} | not available yet | {} | not available yet | {} | not available yet | {} | not available yet |",
+                pr.planner,
+                f(pr.best_m, 3),
+                f(pr.mean_m, 3),
+                gap_pct(pr.best_m, meta.paper_optimum_m),
+                pc,
+                f(pr.turns, 0)
+            );
+            continue;
+        }
+        let s = plan_stats(&pr.planner, rows);
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
+            pr.planner,
+            f(pr.best_m, 3),
+            f(s.length_m.map(|l| l.best), 3),
+            f(pr.mean_m, 3),
+            f(s.length_m.map(|l| l.mean), 3),
+            gap_pct(pr.best_m, meta.paper_optimum_m),
+            gap_pct(s.length_m.map(|l| l.best), optimum),
+            pc,
+            f(s.convergence.map(|c| c.best), 0),
+            f(s.convergence.map(|c| c.mean), 1),
+            f(pr.turns, 0),
+            s.best_turns.map_or("–".into(), |t| t.to_string())
+        );
+    }
+    let _ = writeln!(out);
+    for pr in meta
+        .paper
+        .iter()
+        .filter(|pr| meta.planners.contains(&pr.planner))
+    {
+        let s = plan_stats(&pr.planner, rows);
+        let _ = writeln!(
+            out,
+            "- `{}`: best length {} from our optimum against the paper's {} from its own; mean {} against {}; {} of {} runs at the optimum; mean convergence iteration {} against the paper's {}; best path turns {} against {}.",
+            pr.planner,
+            gap_pct(s.length_m.map(|l| l.best), optimum),
+            gap_pct(pr.best_m, meta.paper_optimum_m),
+            gap_pct(s.length_m.map(|l| l.mean), optimum),
+            gap_pct(pr.mean_m, meta.paper_optimum_m),
+            s.hits.unwrap_or(0),
+            s.runs,
+            f(s.convergence.map(|c| c.mean), 1),
+            f(pr.convergence_mean.or(pr.convergence), 1),
+            s.best_turns.map_or("–".into(), |t| t.to_string()),
+            f(pr.turns, 0)
+        );
+    }
+    let _ = writeln!(out);
+}
+
+/// The paper's driven rows (Table 12) beside our planned paths: the planner's grid path (what
+/// the paper's lengths and turns count) and the post-processed path the robot drove.
+fn paper_drive_table(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
+    let _ = writeln!(
+        out,
+        "The paper's {} beside ours (the room layout and query are ours):\n",
+        meta.table.as_deref().unwrap_or("figures")
+    );
+    let _ = writeln!(
+        out,
+        "| planner | paper best (m) | ours grid best (m) | paper mean (m) | ours grid mean (m) | ours smoothed mean (m) | paper turns | ours grid turns (best) |"
+    );
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    for pr in &meta.paper {
+        if !meta.planners.contains(&pr.planner) {
+            let _ = writeln!(
+                out,
+                "| {} | {} | not available yet | {} | not available yet | not available yet | {} | not available yet |",
+                pr.planner,
+                f(pr.best_m, 3),
+                f(pr.mean_m, 3),
+                f(pr.turns, 0)
+            );
+            continue;
+        }
+        let mine: Vec<&&Row> = rows.iter().filter(|r| r.planner == pr.planner).collect();
+        let grid: Vec<(f64, usize)> = mine
+            .iter()
+            .filter_map(|r| Some((r.length_m?, r.turns?)))
+            .collect();
+        let lengths: Vec<f64> = grid.iter().map(|m| m.0).collect();
+        let smoothed: Vec<f64> = mine
+            .iter()
+            .filter_map(|r| r.drive.as_ref()?.planned_length_m)
+            .collect();
+        let best = grid.iter().copied().reduce(|a, b| {
+            if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+                b
+            } else {
+                a
+            }
+        });
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            pr.planner,
+            f(pr.best_m, 3),
+            f(best.map(|b| b.0), 3),
+            f(pr.mean_m, 3),
+            f(Spread::of(&lengths).map(|s| s.mean), 3),
+            f(Spread::of(&smoothed).map(|s| s.mean), 3),
+            f(pr.turns, 0),
+            best.map_or("–".into(), |b| b.1.to_string())
+        );
+    }
+    let _ = writeln!(out);
 }
 
 fn pct_err(measured: f64, analytic: Option<f64>) -> String {
@@ -289,6 +377,9 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
         out,
         "\nE error = (analytic − measured) / measured. R (Eq. 31) measured takes the executed length, S, measured E and travel time; analytic takes the planned path and the calibrated Eq. 24–28.\n"
     );
+    if !meta.paper.is_empty() {
+        paper_drive_table(out, meta, rows);
+    }
     if let Some(note) = &meta.note {
         let _ = writeln!(out, "{note}\n");
     }
@@ -345,6 +436,16 @@ pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
                 "Marked for recording (`record = true`): recordings are not written by the suite runner yet.\n"
             );
         }
+    }
+    if !results.skipped.is_empty() {
+        let _ = writeln!(out, "## Skipped\n");
+        for (name, why) in &results.skipped {
+            let _ = writeln!(
+                out,
+                "- `{name}`: {why} (optional data; the scenario runs when it is present)."
+            );
+        }
+        let _ = writeln!(out);
     }
     let _ = writeln!(out, "## Failures\n");
     let failed: Vec<&Row> = results.rows.iter().filter(|r| !r.ok).collect();

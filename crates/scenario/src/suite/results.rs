@@ -120,9 +120,10 @@ pub struct Row {
     pub ok: bool,
     /// Why it did not, in words.
     pub error: Option<String>,
-    /// Plan: path length, m (Eq. 18-19).
+    /// Length of the planner's grid path (cell centres, before any post-processing), m
+    /// (Eq. 18-19); plan and drive rows.
     pub length_m: Option<f64>,
-    /// Plan: turns of the path.
+    /// Turns of the same path.
     pub turns: Option<usize>,
     /// Plan: Dijkstra's length under the same rule, m.
     pub optimum_m: Option<f64>,
@@ -197,6 +198,8 @@ pub struct ScenarioMeta {
     pub table: Option<String>,
     /// The paper's rows.
     pub paper: Vec<super::PaperRow>,
+    /// The optimum of the paper's own map, m.
+    pub paper_optimum_m: Option<f64>,
     /// A note on the comparison.
     pub note: Option<String>,
 }
@@ -218,6 +221,8 @@ pub struct ResultsSet {
     pub wall_time_s: f64,
     /// The scenarios.
     pub scenarios: Vec<ScenarioMeta>,
+    /// Optional scenarios left out (their data is missing), with the reason.
+    pub skipped: Vec<(String, String)>,
     /// One row per job, in job order.
     pub rows: Vec<Row>,
 }
