@@ -165,12 +165,24 @@ fn rows_do_not_depend_on_threads_and_merged_shards_equal_the_whole_run() {
     whole.write(&whole_dir).expect("writes");
     let merged_dir = d.join("merged");
     merged.write(&merged_dir).expect("writes");
-    // Byte for byte, apart from the timing fields.
+    // The merged set (read back from the shards' files) equals the whole run's rows in memory,
+    // apart from the timing fields: the JSON round trip loses no bit of any figure.
+    assert_eq!(merged.without_timing(), whole.without_timing());
+    // And byte for byte on disk, apart from the timing fields.
     let strip = |dir: &Path| {
         let r = ResultsSet::read(&dir.join("results.json")).expect("reads");
         serde_json::to_string_pretty(&r.without_timing()).expect("json")
     };
     assert_eq!(strip(&whole_dir), strip(&merged_dir));
+    let bytes = |set: &ResultsSet, name: &str| {
+        let out = d.join(name);
+        set.without_timing().write(&out).expect("writes");
+        std::fs::read(out.join("results.json")).expect("reads")
+    };
+    assert_eq!(
+        bytes(&whole, "whole-untimed"),
+        bytes(&merged, "merged-untimed")
+    );
     // A missing shard is an error, not a short results set.
     assert!(merge(&dirs[..2]).is_err());
     // The same shard twice too.
@@ -387,4 +399,32 @@ fn a_driven_run_reaches_its_goal_and_is_plotted() {
     }
     let speed = std::fs::read_to_string(out.join("room-speed.svg")).expect("svg");
     assert!(speed.contains("time (s)") && speed.contains("speed (m/s)"));
+}
+
+#[test]
+fn results_json_round_trips_every_float_exactly() {
+    let d = dir("roundtrip");
+    let p = plan_suite(&d);
+    let mut r = run_jobs(&p, 1, None, &no_progress).expect("runs");
+    // Values whose shortest decimal form needs all 17 digits, and extremes.
+    let awkward = [
+        0.1 + 0.2,
+        9.325000000000001,
+        1.0 / 3.0,
+        2.0f64.sqrt() * 1e-300,
+        f64::MAX,
+        5e-324,
+    ];
+    r.rows[0].path_world_m = awkward.iter().map(|&v| [v, -v]).collect();
+    r.write(&d.join("out")).expect("writes");
+    let back = ResultsSet::read(&d.join("out").join("results.json")).expect("reads");
+    for (a, b) in r.rows[0]
+        .path_world_m
+        .iter()
+        .zip(&back.rows[0].path_world_m)
+    {
+        assert_eq!(a[0].to_bits(), b[0].to_bits());
+        assert_eq!(a[1].to_bits(), b[1].to_bits());
+    }
+    assert_eq!(back, r);
 }
