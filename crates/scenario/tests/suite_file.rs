@@ -121,3 +121,58 @@ fn a_good_file_parses_with_its_defaults_and_overrides() {
         "{err}"
     );
 }
+
+#[test]
+fn optional_scenarios_with_missing_data_are_skipped_others_fail() {
+    let d = dir("optional");
+    std::fs::write(d.join("g.txt"), GRID).expect("grid");
+    let body = "[[scenario]]\nname = \"gone\"\nkind = \"plan\"\nmap = \"../no-such-folder/x.map\"\nstart_cell = 1\ngoal_cell = 9\nplanners = [\"astar\"]\n";
+    let keep = "[[scenario]]\nname = \"here\"\nkind = \"plan\"\nmap = \"g.txt\"\nstart_cell = 1\ngoal_cell = 9\nplanners = [\"astar\"]\n";
+    let text = format!("name = \"t\"\n{body}optional = true\n{keep}");
+    let suite = SuiteFile::from_toml_str(&text, &d.join("s.toml"), &d).expect("parses");
+    let p = prepare(suite, &burger(), None).expect("optional data may be missing");
+    assert_eq!(p.scenarios.len(), 1);
+    assert_eq!(p.scenarios[0].def.name, "here");
+    assert_eq!(p.skipped.len(), 1);
+    assert_eq!(p.skipped[0].0, "gone");
+    assert!(p.skipped[0].1.contains("x.map"), "{}", p.skipped[0].1);
+    // The job indices start at 0 for the first scenario that runs.
+    assert_eq!(
+        p.jobs
+            .iter()
+            .map(|j| (j.index, j.scenario))
+            .collect::<Vec<_>>(),
+        vec![(0, 0)]
+    );
+    // Without `optional` the same file is an error at the map key (line 5).
+    let (_, line, key, _) = error_of(&format!("name = \"t\"\n{body}"), &d);
+    assert_eq!((line, key.as_str()), (5, "map"));
+}
+
+#[test]
+fn only_selects_pairs_and_names_unknown_ones() {
+    let d = dir("only");
+    let pairs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/pairs/office.toml");
+    let text = |only: &str| {
+        format!(
+            "name = \"t\"\n[[scenario]]\nname = \"o\"\nkind = \"drive\"\npairs = \"{}\"\nonly = [{only}]\nplanners = [\"astar\"]\n",
+            pairs.display()
+        )
+    };
+    let suite = SuiteFile::from_toml_str(&text("\"e-to-a\", \"a-to-e\""), &d.join("s.toml"), &d)
+        .expect("parses");
+    let p = prepare(suite, &burger(), None).expect("prepares");
+    // In the pairs file's order, whatever the order of `only`.
+    let names: Vec<_> = p.scenarios[0]
+        .queries
+        .iter()
+        .map(|q| q.pair.clone())
+        .collect();
+    assert_eq!(
+        names,
+        vec![Some("a-to-e".to_string()), Some("e-to-a".to_string())]
+    );
+    let (_, line, key, message) = error_of(&text("\"a-to-e\", \"nowhere\""), &d);
+    assert_eq!((line, key.as_str()), (6, "only"), "{message}");
+    assert!(message.contains("nowhere"));
+}
