@@ -417,7 +417,7 @@ pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
             meta.kind,
             meta.table
                 .as_ref()
-                .map(|t| format!(", the paper's {t}"))
+                .map(|t| format!(", after the paper's {t}"))
                 .unwrap_or_default()
         );
         if meta.kind == "plan" {
