@@ -100,7 +100,7 @@ pub struct Prepared {
 
 /// Reads a grid file by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml`
 /// a world file (rasterised at its resolution), anything else the 0/1 matrix text.
-pub fn load_grid(path: &Path) -> Result<OccupancyGrid, String> {
+fn load_grid(path: &Path) -> Result<OccupancyGrid, String> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -135,7 +135,7 @@ fn missing_file(def: &ScenarioDef) -> Option<std::path::PathBuf> {
 
 /// Reads a world to drive in: a world file (`.toml`), or a ROS map_server map (`.yaml`) whose
 /// occupied and unknown cells become obstacles at its own resolution.
-pub fn load_world(path: &Path) -> Result<World, String> {
+fn load_world(path: &Path) -> Result<World, String> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
