@@ -10,6 +10,7 @@
 //!   in use rather than typed constants.
 //! - [`PairsFile`] reads the start/goal pairs files of `scenarios/pairs/`.
 //! - [`RecordingObserver`] records a run to MCAP and/or Rerun through `antnav-record`.
+//! - [`suite`] runs scenario suites (`scenarios/*.toml`) into results, reports and plots.
 //!
 //! This crate ties the others together and reads the wall clock only to report compute times
 //! (`planning_time_s`, `sim_wall_time_s`, [`StageTimes`]); every other figure follows from the
@@ -22,6 +23,7 @@ pub mod pairs;
 pub mod record;
 mod result;
 pub mod run;
+pub mod suite;
 
 pub use calibrate::{CalibrationScript, EnergyCalibration, calibrate};
 pub use energy::{EnergyBasis, PowerParts, RotationThresholds};
