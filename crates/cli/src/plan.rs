@@ -211,7 +211,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     // The recorder is created before planning, so a bad output path fails before anything runs.
     let mut recording = if args.recording.any() {
         if args.planner.len() != 1 || args.runs != 1 {
-            bail!("--record and --rerun record one planner's single run: give one --planner and --runs 1");
+            bail!(
+                "--record and --rerun record one planner's single run: give one --planner and --runs 1"
+            );
         }
         let mut files = vec![(args.map.as_path(), "text/plain")];
         if let Some(r) = &args.robot {
@@ -274,9 +276,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                         nalgebra::Point2::new(x, y)
                     })
                     .collect();
-                let pose = |p: nalgebra::Point2<f64>| {
-                    nalgebra::Isometry2::new(p.coords, 0.0)
-                };
+                let pose = |p: nalgebra::Point2<f64>| nalgebra::Isometry2::new(p.coords, 0.0);
                 if let (Some(&a), Some(&b)) = (points.first(), points.last()) {
                     observer.on_paths(&points, &points, &pose(a), &pose(b));
                 }

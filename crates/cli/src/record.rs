@@ -48,7 +48,9 @@ impl RecordArgs {
             1 => recorders.remove(0),
             _ => Box::new(Fanout(recorders)),
         };
-        recorder.meta(meta).context("writing the recording's metadata")?;
+        recorder
+            .meta(meta)
+            .context("writing the recording's metadata")?;
         Ok(Some(recorder))
     }
 }

@@ -72,7 +72,19 @@ pub fn run(args: &SuiteArgs) -> Result<ExitCode> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let file = args.file.as_deref().context("a suite file is required")?;
-    let prepared = prepared(file, args.runs, args.record)?;
+    let mut prepared = prepared(file, args.runs, args.record)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let mut p = PathBuf::from("target/antnav").join(&prepared.suite.name);
+        if let Some(s) = shard {
+            p = p.join(format!("shard-{}-of-{}", s.k, s.n));
+        }
+        p
+    });
+    if prepared.scenarios.iter().any(|s| s.def.record) {
+        let dir = out.join("recordings");
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        prepared.record_dir = Some(dir);
+    }
     let total = prepared
         .jobs
         .iter()
@@ -95,13 +107,6 @@ pub fn run(args: &SuiteArgs) -> Result<ExitCode> {
         bar.inc(1);
     })?;
     bar.finish();
-    let out = args.out.clone().unwrap_or_else(|| {
-        let mut p = PathBuf::from("target/antnav").join(&prepared.suite.name);
-        if let Some(s) = shard {
-            p = p.join(format!("shard-{}-of-{}", s.k, s.n));
-        }
-        p
-    });
     write(&results, &prepared, &out)?;
     Ok(ExitCode::SUCCESS)
 }

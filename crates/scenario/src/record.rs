@@ -136,7 +136,8 @@ impl RunObserver for RecordingObserver {
         goal: &Isometry2<f64>,
     ) {
         self.start = *start;
-        self.executed_world_m.push(Point2::from(start.translation.vector));
+        self.executed_world_m
+            .push(Point2::from(start.translation.vector));
         if self.error.is_some() {
             return;
         }
@@ -144,7 +145,9 @@ impl RunObserver for RecordingObserver {
         self.keep(r);
         let r = self.recorder.path(PathKind::Planned, 0.0, planned_world_m);
         self.keep(r);
-        let r = self.recorder.path(PathKind::Smoothed, 0.0, processed_world_m);
+        let r = self
+            .recorder
+            .path(PathKind::Smoothed, 0.0, processed_world_m);
         self.keep(r);
     }
 

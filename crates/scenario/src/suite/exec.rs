@@ -77,6 +77,7 @@ fn base_row(prepared: &Prepared, job: &Job) -> Row {
         world: sc.def.source_as_written.clone(),
         pair: sc.queries[job.query].pair.clone(),
         record: sc.def.record,
+        recording: None,
         ok: false,
         error: None,
         length_m: None,
@@ -147,7 +148,61 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
             spec.seed = job.seed;
             spec.diagonal = sc.def.diagonal;
             spec.post = sc.def.post;
-            match run(&spec, &mut NoopRunObserver) {
+            let recording = match (&prepared.record_dir, sc.def.record) {
+                (Some(dir), true) => {
+                    let name = format!(
+                        "{}-{}-{planner}-run{}.mcap",
+                        sc.def.name,
+                        q.pair.as_deref().unwrap_or("query"),
+                        job.run
+                    )
+                    .replace(
+                        |c: char| !(c.is_ascii_alphanumeric() || "-_.".contains(c)),
+                        "_",
+                    );
+                    let path = dir.join(&name);
+                    match antnav_record::mcap_recorder(
+                        &path,
+                        &antnav_record::RecordOptions::default(),
+                    ) {
+                        Ok(recorder) => Some((
+                            name,
+                            crate::record::RecordingObserver::new(recorder, &sc.robot, true),
+                        )),
+                        Err(e) => {
+                            row.error = Some(format!("recording {}: {e}", path.display()));
+                            return row;
+                        }
+                    }
+                }
+                _ => None,
+            };
+            let output = match recording {
+                None => run(&spec, &mut NoopRunObserver),
+                Some((name, mut observer)) => {
+                    let output = run(&spec, &mut observer);
+                    if output.is_ok() {
+                        match observer.finish() {
+                            Ok(()) => {
+                                let folder = prepared
+                                    .record_dir
+                                    .as_ref()
+                                    .and_then(|d| d.file_name())
+                                    .map_or_else(String::new, |f| {
+                                        format!("{}/", f.to_string_lossy())
+                                    });
+                                row.recording = Some(format!("{folder}{name}"));
+                            }
+                            Err(e) => {
+                                row.error = Some(format!("recording {name}: {e}"));
+                                return row;
+                            }
+                        }
+                    }
+                    output
+                }
+            };
+            match output {
                 Ok(out) => {
                     let r = &out.result;
                     row.ok = r.reached_goal;

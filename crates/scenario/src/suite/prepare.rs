@@ -96,6 +96,10 @@ pub struct Prepared {
     pub jobs: Vec<Job>,
     /// Optional scenarios left out, with the reason.
     pub skipped: Vec<(String, String)>,
+    /// Where drive runs marked for recording write their MCAP files, named
+    /// `<scenario>-<pair>-<planner>-run<k>.mcap`; `None`: nothing is recorded. The folder must
+    /// exist. Rows carry the file's name relative to this folder's parent.
+    pub record_dir: Option<std::path::PathBuf>,
 }
 
 /// Reads a grid file by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml`
@@ -458,5 +462,6 @@ pub fn prepare(
         scenarios,
         jobs,
         skipped,
+        record_dir: None,
     })
 }

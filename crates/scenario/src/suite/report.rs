@@ -431,10 +431,23 @@ pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
             }
         }
         if meta.record {
-            let _ = writeln!(
-                out,
-                "Marked for recording (`record = true`): recordings are not written by the suite runner yet.\n"
-            );
+            let files: Vec<&str> = rows.iter().filter_map(|r| r.recording.as_deref()).collect();
+            if files.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "Marked for recording (`record = true`): no recording was written in this run.\n"
+                );
+            } else {
+                let _ = writeln!(
+                    out,
+                    "Recordings (MCAP, open in Foxglove with crates/record/layouts/antnav.foxglove-layout.json): {}\n",
+                    files
+                        .iter()
+                        .map(|f| format!("[{f}]({f})"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
         }
     }
     if !results.skipped.is_empty() {

@@ -116,6 +116,10 @@ pub struct Row {
     pub pair: Option<String>,
     /// Whether the run was marked for recording.
     pub record: bool,
+    /// The MCAP recording written for this run, relative to the output folder (drive runs
+    /// marked for recording, when the runner was given a folder for them).
+    #[serde(default)]
+    pub recording: Option<String>,
     /// Whether the run succeeded: a path (plan) or the goal reached (drive).
     pub ok: bool,
     /// Why it did not, in words.
