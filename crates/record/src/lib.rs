@@ -14,16 +14,19 @@
 //!   part of the run follows the planning phase: a message at simulated time `t` is stamped at
 //!   `drive_offset + t`, where `drive_offset = (last iteration + 1) * iteration_step_s` is fixed
 //!   when the first driving message (a path, `cmd_vel`, robot sample or metrics) arrives. The
-//!   offset is written to the file's `antnav.time` metadata record and to every channel's
-//!   metadata, so a reader can recover simulated time exactly. Iterations that arrive after
-//!   driving has started are stamped at the latest driving time, so time never runs backwards.
+//!   offset and the step are written to the file's `antnav.time` metadata record, each channel's
+//!   metadata (`antnav.time_base`) says which time base it follows, and antnav's own messages
+//!   also carry `time_s`, so a reader recovers simulated time exactly. Iterations that arrive
+//!   after driving has started are stamped at the latest driving time, so time never runs
+//!   backwards. Maps, the robot's footprint and start/goal markers are stamped at 0.
 //! - in Rerun, iterations go on a sequence timeline `iteration` and driving on a duration
 //!   timeline `sim_time` (seconds of simulated time, no offset).
 //!
 //! # Rates
 //! Robot samples arrive at the physics rate (200 Hz). `/tf`, `/odom`, `/wheels/*`, `/power` and
-//! `/contacts` (while in contact; its start and end at any step) are decimated to [`RecordOptions::robot_rate_hz`] (50 Hz by default): a sample is
-//! kept when it is the first one in a new period of `1 / robot_rate_hz` of simulated time. The
+//! `/contacts` (while in contact; a contact's start and end are kept at any step) are decimated
+//! to [`RecordOptions::robot_rate_hz`] (50 Hz by default): a sample is kept when it is the first
+//! one in a new period of `1 / robot_rate_hz` of simulated time. The
 //! wheel angles of the `/tf` wheel frames are integrated from every sample, not only the kept
 //! ones. `cmd_vel`, paths, colony iterations and metrics are recorded at every call.
 
