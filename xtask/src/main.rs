@@ -50,9 +50,18 @@ fn run(cmd: &mut Command) -> Result<()> {
     Ok(())
 }
 
-/// Builds `antnav` in release once and returns the binary's path.
+/// Builds `antnav` in release once and returns the binary's path. Without the default `rerun`
+/// feature: suites record MCAP and the MovingAI check records nothing, and leaving out the Rerun
+/// SDK (~350 crates) cuts a cold build by several minutes. `cargo build --release -p antnav`
+/// builds the binary with `--rerun` again.
 fn release_binary() -> Result<PathBuf> {
-    run(cargo().args(["build", "--release", "--package", "antnav"]))?;
+    run(cargo().args([
+        "build",
+        "--release",
+        "--package",
+        "antnav",
+        "--no-default-features",
+    ]))?;
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| project_root().join("target"));

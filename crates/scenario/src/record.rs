@@ -1,6 +1,8 @@
 //! Recording a run: a [`RunObserver`] that feeds an `antnav-record` [`Recorder`] (MCAP, Rerun or
 //! both) with the grids, the colony's iterations, the paths, every command and physics step, and
-//! the result. Recording only observes: a recorded run's result is the run's result.
+//! the result. Recording only observes: a recorded run's result is the run's result. The
+//! recorded `/metrics` leave out the wall-clock fields (they are 0), so the same run and seed
+//! give a byte-identical MCAP file.
 
 use antnav_grid::OccupancyGrid;
 use antnav_plan::IterationSnapshot;
@@ -216,7 +218,8 @@ impl RunObserver for RecordingObserver {
         let executed = std::mem::take(&mut self.executed_world_m);
         let r = self.recorder.path(PathKind::Executed, t, &executed);
         self.keep(r);
-        let json = match serde_json::to_value(result) {
+        // Without the wall-clock fields, so the same run gives a byte-identical recording.
+        let json = match serde_json::to_value(result.without_timing()) {
             Ok(v) => v,
             Err(e) => serde_json::json!({ "error": e.to_string() }),
         };

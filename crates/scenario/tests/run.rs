@@ -307,3 +307,46 @@ fn the_approach_time_follows_nav2s_rule_in_closed_form() {
     p.approach_velocity_scaling_dist = 0.0;
     assert_eq!(antnav_scenario::approach_extra_time_s(10.0, &p, 0.2), 0.0);
 }
+
+#[test]
+fn a_recorded_run_gives_a_byte_identical_mcap_file_and_the_same_result() {
+    let dir = std::env::temp_dir().join(format!("antnav-scenario-rec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut spec = RunSpec::new(
+        world_file("lab_2p5m.toml"),
+        burger(),
+        [0.3, 0.3],
+        [2.2, 2.2],
+        "ieaco-asrank",
+    );
+    spec.overrides = vec![
+        ("ants".into(), "8".into()),
+        ("iterations".into(), "6".into()),
+    ];
+    let record = |name: &str| {
+        let path = dir.join(name);
+        let mut recorder =
+            antnav_record::mcap_recorder(&path, &antnav_record::RecordOptions::default()).unwrap();
+        recorder
+            .meta(&antnav_record::RecordMeta {
+                command_line: "test".into(),
+                antnav_version: "test".into(),
+                seed: Some(spec.seed),
+                attachments: Vec::new(),
+            })
+            .unwrap();
+        let mut observer = antnav_scenario::RecordingObserver::new(recorder, &spec.robot, true);
+        let out = run(&spec, &mut observer).unwrap();
+        observer.finish().unwrap();
+        (out, std::fs::read(&path).unwrap())
+    };
+    let (a, bytes_a) = record("a.mcap");
+    let (b, bytes_b) = record("b.mcap");
+    assert!(bytes_a.len() > 10_000, "{} bytes", bytes_a.len());
+    assert!(bytes_a == bytes_b, "the two recordings differ");
+    // Recording only observes: the result equals an unrecorded run's.
+    let plain = drive(&spec);
+    assert_eq!(a.result.without_timing(), plain.result.without_timing());
+    assert_eq!(b.trajectory, plain.trajectory);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
