@@ -3,7 +3,8 @@
 //!
 //! `--format json` prints the `RunResult` object (its keys are the stable machine interface);
 //! text prints the same figures with units, for people. Exit codes: 0 reached, 1 not reached
-//! (collision, timeout, stall) or no path, 2 bad input.
+//! (collision, timeout, stall) or no path, 2 bad input, 130 interrupted by Ctrl-C (recordings
+//! are finished, the result covers what was driven).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -209,6 +210,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     spec.sim.physics_hz = args.physics_hz;
     spec.timeout_s = args.timeout_s;
     spec.stall_time_s = args.stall_s;
+    // Ctrl-C stops the run at the next control tick (or between colony iterations); the run
+    // then ends as `cancelled` and its recordings are finished and renamed as usual.
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = cancel.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("installing the Ctrl-C handler")?;
+    spec.cancel = Some(cancel);
     // Recorders are created before the run, so a bad output path fails before anything runs.
     let mut files: Vec<(&std::path::Path, &str)> = vec![(world_path.as_path(), "application/toml")];
     if let Some(r) = &args.robot {
@@ -242,10 +250,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
         Format::Text => print_text(&spec, &world_path, &output),
     }
-    Ok(if output.result.outcome == Outcome::Reached {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+    Ok(match output.result.outcome {
+        Outcome::Reached => ExitCode::SUCCESS,
+        // The shell's code for a process ended by SIGINT.
+        Outcome::Cancelled => ExitCode::from(130),
+        _ => ExitCode::from(1),
     })
 }
 

@@ -185,3 +185,66 @@ fn an_unreachable_goal_is_a_result_with_exit_1() {
     assert_eq!(v["outcome"], "no_path");
     assert_eq!(v["planned_length_m"], serde_json::Value::Null);
 }
+
+#[test]
+fn a_recording_to_a_directory_fails_before_the_run_and_leaves_nothing() {
+    let dir = std::env::temp_dir().join(format!("antnav-run-recdir-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("out.mcap")).unwrap();
+    let o = run(&[
+        "--start",
+        "0.3,0.3",
+        "--goal",
+        "2.2,2.2",
+        "--record",
+        dir.join("out.mcap").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--record"), "{}", stderr(&o));
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(left.len(), 1, "only the directory that was there: {left:?}");
+}
+
+#[test]
+fn ctrl_c_ends_a_recorded_run_with_a_finished_file_and_exit_130() {
+    let dir = std::env::temp_dir().join(format!("antnav-run-ctrlc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("run.mcap");
+    let warehouse = repo("worlds/warehouse_20x15.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "run",
+            "--world",
+            &warehouse,
+            "--start",
+            "1,1,0deg",
+            "--goal",
+            "19,13.5",
+            "--record",
+            out.to_str().unwrap(),
+            "--format",
+            "json",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // A 125 s drive: interrupt it well before the end.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "cancelled");
+    // The recording is complete under its final name (MCAP ends with its magic) and no
+    // temporary file is left.
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(bytes.ends_with(b"\x89MCAP0\r\n"), "unfinished MCAP");
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["run.mcap".to_string()]);
+}

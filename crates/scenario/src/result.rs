@@ -16,6 +16,9 @@ pub enum Outcome {
     Stalled,
     /// The planner found no path; nothing was driven.
     NoPath,
+    /// The caller asked the run to stop (Ctrl-C in `antnav run`): the result covers what was
+    /// planned and driven until then.
+    Cancelled,
 }
 
 impl Outcome {
@@ -27,6 +30,7 @@ impl Outcome {
             Outcome::Timeout => "timeout",
             Outcome::Stalled => "stalled",
             Outcome::NoPath => "no_path",
+            Outcome::Cancelled => "cancelled",
         }
     }
 }

@@ -106,6 +106,9 @@ pub struct RunSpec {
     pub safety: Option<SafetyParams>,
     /// What counts as turning in place.
     pub rotation: RotationThresholds,
+    /// Set by the caller to stop the run (planning stops between iterations, driving at the
+    /// next control tick); the result's outcome is then `cancelled`. `None`: never stopped.
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl RunSpec {
@@ -141,6 +144,7 @@ impl RunSpec {
             weights: ObjectiveWeights::default(),
             safety: None,
             rotation: RotationThresholds::default(),
+            cancel: None,
         }
     }
 
@@ -610,7 +614,14 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
         time_term_s: 0.0,
     };
     let planner = registry::make_planner_for(&spec.planner, &spec.overrides, &objective)?;
-    let request = PlanRequest::new(&inflated, start_cell, goal_cell).with_diagonal(spec.diagonal);
+    let mut request =
+        PlanRequest::new(&inflated, start_cell, goal_cell).with_diagonal(spec.diagonal);
+    request.budget.cancel = spec.cancel.as_deref();
+    let cancelled = || {
+        spec.cancel
+            .as_ref()
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+    };
     let t0 = Instant::now();
     let planned = {
         let mut forward = PlanForward {
@@ -626,9 +637,13 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
     );
     let outcome = match planned {
         Ok(o) => o,
-        Err(e) if is_no_path(&e) => {
+        Err(e) if is_no_path(&e) || matches!(e, PlanError::Cancelled) => {
             let result = RunResult {
-                outcome: Outcome::NoPath,
+                outcome: if matches!(e, PlanError::Cancelled) {
+                    Outcome::Cancelled
+                } else {
+                    Outcome::NoPath
+                },
                 reached_goal: false,
                 contacts: 0,
                 planned_length_m: None,
@@ -658,7 +673,11 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
             observer.on_result(&result);
             return Ok(RunOutput {
                 result,
-                detail: format!("no path: {e}"),
+                detail: if matches!(e, PlanError::Cancelled) {
+                    "interrupted while planning".to_string()
+                } else {
+                    format!("no path: {e}")
+                },
                 start: start_guess,
                 planned_world_m: Vec::new(),
                 processed: None,
@@ -827,6 +846,11 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
         if output.status == TrackStatus::GoalReached {
             outcome_kind = Outcome::Reached;
             detail = format!("goal reached at {time_s:.2} s");
+            break;
+        }
+        if cancelled() {
+            outcome_kind = Outcome::Cancelled;
+            detail = format!("interrupted at {time_s:.2} s");
             break;
         }
         if time_s >= timeout_s {

@@ -350,3 +350,35 @@ fn a_recorded_run_gives_a_byte_identical_mcap_file_and_the_same_result() {
     assert_eq!(b.trajectory, plain.trajectory);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_cancelled_run_is_a_result_that_stops_where_it_was() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let lab = || world_file("lab_2p5m.toml");
+    // Cancelled before planning: nothing is driven.
+    let mut spec = RunSpec::new(lab(), burger(), [0.3, 0.3], [2.2, 2.2], "astar");
+    spec.cancel = Some(Arc::new(AtomicBool::new(true)));
+    let out = drive(&spec);
+    assert_eq!(out.result.outcome, Outcome::Cancelled, "{}", out.detail);
+    assert!(out.trajectory.is_empty());
+    // Cancelled while driving, by an observer 2 s in (as Ctrl-C would): the run ends at the
+    // next control tick with what it drove so far.
+    struct StopAt(Arc<AtomicBool>);
+    impl antnav_scenario::RunObserver for StopAt {
+        fn on_control(&mut self, time_s: f64, _: &antnav_track::TrackOutput) {
+            if time_s >= 2.0 {
+                self.0.store(true, Ordering::Relaxed);
+            }
+        }
+    }
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut spec = RunSpec::new(lab(), burger(), [0.3, 0.3], [2.2, 2.2], "astar");
+    spec.cancel = Some(flag.clone());
+    let out = run(&spec, &mut StopAt(flag)).unwrap();
+    assert_eq!(out.result.outcome, Outcome::Cancelled, "{}", out.detail);
+    assert!(!out.result.reached_goal);
+    let t = out.result.travel_time_s;
+    assert!((2.0..2.2).contains(&t), "stopped at {t} s");
+    assert!(out.result.executed_length_m > 0.1);
+}
