@@ -210,7 +210,7 @@ fn ctrl_c_ends_a_recorded_run_with_a_finished_file_and_exit_130() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("run.mcap");
     let warehouse = repo("worlds/warehouse_20x15.toml");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_antnav"))
+    let child = Command::new(env!("CARGO_BIN_EXE_antnav"))
         .args([
             "run",
             "--world",
