@@ -215,11 +215,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 "--record and --rerun record one planner's single run: give one --planner and --runs 1"
             );
         }
-        let mut files = vec![(args.map.as_path(), "text/plain")];
-        if let Some(r) = &args.robot {
-            files.push((r.as_path(), "application/xml"));
-        }
-        let meta = crate::record::meta(Some(args.seed), &files)?;
+        let files = vec![(args.map.as_path(), "text/plain")];
+        let meta = crate::record::meta(Some(args.seed), &files, args.robot.as_deref())?;
         args.recording.open(&meta)?.map(|recorder| {
             let mut observer = antnav_scenario::RecordingObserver::new(
                 recorder,

@@ -14,6 +14,22 @@ const BURGER_URDF: &str = include_str!("../../../robots/turtlebot3_burger.urdf")
 /// Its motor sidecar, built in.
 const BURGER_MOTORS: &str = include_str!("../../../robots/turtlebot3_burger.motors.toml");
 
+/// The built-in robot's files: name, media type, text.
+pub fn built_in_files() -> [(&'static str, &'static str, &'static str); 2] {
+    [
+        (
+            "robots/turtlebot3_burger.urdf (built in)",
+            "application/xml",
+            BURGER_URDF,
+        ),
+        (
+            "robots/turtlebot3_burger.motors.toml (built in)",
+            "application/toml",
+            BURGER_MOTORS,
+        ),
+    ]
+}
+
 /// The robot at `path` (its motors from `<stem>.motors.toml` beside it), or the built-in Burger.
 pub fn load_robot(path: Option<&Path>) -> Result<DiffDriveModel> {
     match path {

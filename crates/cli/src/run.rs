@@ -218,13 +218,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         .context("installing the Ctrl-C handler")?;
     spec.cancel = Some(cancel);
     // Recorders are created before the run, so a bad output path fails before anything runs.
-    let mut files: Vec<(&std::path::Path, &str)> = vec![(world_path.as_path(), "application/toml")];
-    if let Some(r) = &args.robot {
-        files.push((r.as_path(), "application/xml"));
-    }
+    let files: Vec<(&std::path::Path, &str)> = vec![(world_path.as_path(), "application/toml")];
     let recorder = if args.recording.any() {
-        args.recording
-            .open(&crate::record::meta(Some(args.seed), &files)?)?
+        args.recording.open(&crate::record::meta(
+            Some(args.seed),
+            &files,
+            args.robot.as_deref(),
+        )?)?
     } else {
         None
     };
