@@ -1,9 +1,9 @@
 //! What a run reports: planned versus executed, with measured energy and the objective R.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// The goal checker passed (position, and heading when one was asked for).
@@ -56,7 +56,7 @@ impl std::fmt::Display for Outcome {
 /// [`crate::EnergyBasis`]). Planning compute time is reported apart (`planning_time_s`) and is
 /// not part of either R, so R is reproducible. Fields that need a path are `None` for
 /// `no_path`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     /// How the run ended.
     pub outcome: Outcome,

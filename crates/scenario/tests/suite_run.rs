@@ -379,7 +379,7 @@ fn a_driven_run_reaches_its_goal_and_is_plotted() {
     let row = &r.rows[0];
     assert!(row.ok, "{:?}", row.error);
     let drive = row.drive.as_ref().expect("drive fields");
-    assert_eq!(drive.outcome, "reached");
+    assert_eq!(drive.outcome, antnav_scenario::Outcome::Reached);
     // Straight along y = 0.5 m from x = 0.35 to 1.05: the planned path's cell centres lie on
     // that line, 0.7 m apart at most a cell's half-width off each end.
     let planned = drive.planned_length_m.expect("planned length");

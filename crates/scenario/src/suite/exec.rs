@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use super::SuiteError;
 use super::file::ScenarioKind;
 use super::prepare::{Job, Prepared};
-use super::results::{DriveFields, ResultsSet, Row, ScenarioMeta};
+use super::results::{ResultsSet, Row, ScenarioMeta};
 use crate::{NoopRunObserver, RunSpec, run};
 
 /// Shard `k` of `n` (1-based): job `i` belongs to shard `(i mod n) + 1`.
@@ -209,7 +209,7 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
                     if !r.reached_goal {
                         row.error = Some(format!("{}: {}", r.outcome, out.detail));
                     }
-                    row.drive = Some(DriveFields::from(r));
+                    row.drive = Some(r.clone());
                     if let Some(p) = &out.processed {
                         row.length_m = Some(p.before.length_m);
                         row.turns = Some(p.before.turns);

@@ -9,89 +9,8 @@ use serde::{Deserialize, Serialize};
 use super::SuiteError;
 use crate::RunResult;
 
-/// The `RunResult` keys of a drive run (same names, same meaning; see [`RunResult`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DriveFields {
-    /// How the run ended (`reached`, `collision`, `timeout`, `stalled`, `no_path`).
-    pub outcome: String,
-    /// Whether the goal checker passed.
-    pub reached_goal: bool,
-    /// Simulation steps with a contact (0 or 1).
-    pub contacts: u64,
-    /// Length of the post-processed path, m.
-    pub planned_length_m: Option<f64>,
-    /// Length travelled by the base origin, m.
-    pub executed_length_m: f64,
-    /// Mean distance from the planned path, m.
-    pub cross_track_mean_m: Option<f64>,
-    /// Root mean square of the same, m.
-    pub cross_track_rms_m: Option<f64>,
-    /// Largest value of the same, m.
-    pub cross_track_max_m: Option<f64>,
-    /// Simulated driving time, s.
-    pub travel_time_s: f64,
-    /// Simulated time turning in place, s.
-    pub rotation_time_s: f64,
-    /// Turns of the planned path.
-    pub turns_planned: Option<usize>,
-    /// Turns of the executed trajectory.
-    pub turns_executed: usize,
-    /// Smallest footprint clearance from the true shapes, m.
-    pub min_clearance_m: f64,
-    /// Measured energy on the run's basis, J.
-    pub energy_j: f64,
-    /// Part of `energy_j` drawn while not turning in place, J.
-    pub energy_translate_j: f64,
-    /// Part of `energy_j` drawn while turning in place, J.
-    pub energy_rotate_j: f64,
-    /// Servo energy above standby, J.
-    pub energy_motion_j: f64,
-    /// Servo standby energy, J.
-    pub energy_standby_j: f64,
-    /// Other electronics' energy, J.
-    pub energy_baseline_j: f64,
-    /// Analytic energy of the planned path (Eq. 24-28, calibrated), J.
-    pub e_analytic_j: Option<f64>,
-    /// Objective R (Eq. 31) with the analytic terms.
-    pub r_analytic: Option<f64>,
-    /// Objective R (Eq. 31) with the measured terms.
-    pub r_measured: Option<f64>,
-    /// Wall time of planning, s (a timing field).
-    pub planning_time_s: f64,
-    /// Wall time of tracking and simulation, s (a timing field).
-    pub sim_wall_time_s: f64,
-}
-
-impl From<&RunResult> for DriveFields {
-    fn from(r: &RunResult) -> Self {
-        Self {
-            outcome: r.outcome.name().to_string(),
-            reached_goal: r.reached_goal,
-            contacts: r.contacts,
-            planned_length_m: r.planned_length_m,
-            executed_length_m: r.executed_length_m,
-            cross_track_mean_m: r.cross_track_mean_m,
-            cross_track_rms_m: r.cross_track_rms_m,
-            cross_track_max_m: r.cross_track_max_m,
-            travel_time_s: r.travel_time_s,
-            rotation_time_s: r.rotation_time_s,
-            turns_planned: r.turns_planned,
-            turns_executed: r.turns_executed,
-            min_clearance_m: r.min_clearance_m,
-            energy_j: r.energy_j,
-            energy_translate_j: r.energy_translate_j,
-            energy_rotate_j: r.energy_rotate_j,
-            energy_motion_j: r.energy_motion_j,
-            energy_standby_j: r.energy_standby_j,
-            energy_baseline_j: r.energy_baseline_j,
-            e_analytic_j: r.e_analytic_j,
-            r_analytic: r.r_analytic,
-            r_measured: r.r_measured,
-            planning_time_s: r.planning_time_s,
-            sim_wall_time_s: r.sim_wall_time_s,
-        }
-    }
-}
+/// The fields of a drive row: the run's [`RunResult`], under its stable JSON keys.
+pub type DriveFields = RunResult;
 
 /// One run of one planner on one query of one scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -319,7 +238,7 @@ impl ResultsSet {
             opt(row.compute_time_s),
         ];
         v.extend([
-            opt(d.map(|d| d.outcome.clone())),
+            opt(d.map(|d| d.outcome.name().to_string())),
             opt(d.map(|d| d.reached_goal)),
             opt(d.map(|d| d.contacts)),
             opt(d.and_then(|d| d.planned_length_m)),
