@@ -39,32 +39,64 @@ fn crate_sources(krate: &str) -> Vec<(PathBuf, String)> {
         .collect()
 }
 
-const CRATES: [&str; 8] = [
-    "grid", "plan", "world", "robot", "sim", "track", "scenario", "cli",
+const CRATES: [&str; 9] = [
+    "grid", "plan", "world", "robot", "sim", "track", "scenario", "record", "cli",
 ];
 
 #[test]
 fn heavy_dependencies_stay_in_their_crates() {
-    let allowed: [(&str, &[&str]); 3] = [
+    let allowed: [(&str, &[&str]); 6] = [
         ("rapier2d", &["sim"]),
         ("parry2d", &["world", "sim"]),
         ("urdf-rs", &["robot"]),
+        ("mcap", &["record"]),
+        ("foxglove", &["record"]),
+        ("rerun", &["record"]),
     ];
     for krate in CRATES {
-        let manifest =
-            std::fs::read_to_string(repo_root().join("crates").join(krate).join("Cargo.toml"))
-                .unwrap();
+        let path = repo_root().join("crates").join(krate).join("Cargo.toml");
+        let manifest: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+        let deps = dependency_names(&manifest);
         for (dep, owners) in allowed {
-            let uses = manifest.lines().any(|l| {
-                l.trim_start().starts_with(&format!("{dep}."))
-                    || l.trim_start().starts_with(&format!("{dep} ="))
-            });
             assert!(
-                !uses || owners.contains(&krate),
+                !deps.iter().any(|d| d == dep) || owners.contains(&krate),
                 "crates/{krate} depends on {dep}, which only {owners:?} may"
             );
         }
     }
+}
+
+/// Every dependency a manifest names, in `[dependencies]`, `[dev-dependencies]`,
+/// `[build-dependencies]` and their `[target.*]` forms (so `[dependencies.x]` counts too;
+/// feature names do not).
+fn dependency_names(manifest: &toml::Table) -> Vec<String> {
+    let kinds = ["dependencies", "dev-dependencies", "build-dependencies"];
+    let mut tables: Vec<&toml::Table> = kinds
+        .iter()
+        .filter_map(|k| manifest.get(*k).and_then(toml::Value::as_table))
+        .collect();
+    if let Some(targets) = manifest.get("target").and_then(toml::Value::as_table) {
+        for t in targets.values().filter_map(toml::Value::as_table) {
+            tables.extend(
+                kinds
+                    .iter()
+                    .filter_map(|k| t.get(*k).and_then(toml::Value::as_table)),
+            );
+        }
+    }
+    tables.iter().flat_map(|t| t.keys().cloned()).collect()
+}
+
+#[test]
+fn dependency_names_come_from_the_manifest_tables() {
+    let manifest: toml::Table = "[dependencies]\na = \"1\"\n[dependencies.b]\nversion = \"1\"\n\
+         [dev-dependencies]\nc.workspace = true\n[target.'cfg(unix)'.dependencies]\nd = \"1\"\n\
+         [features]\nrerun = [\"a/rerun\"]\n"
+        .parse()
+        .unwrap();
+    let mut names = dependency_names(&manifest);
+    names.sort();
+    assert_eq!(names, ["a", "b", "c", "d"]);
 }
 
 #[test]
