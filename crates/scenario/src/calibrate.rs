@@ -137,8 +137,8 @@ struct Window {
 }
 
 impl Window {
-    fn add(&mut self, step: &antnav_sim::SimStep, model: &DiffDriveModel) {
-        let p = PowerParts::of(step, model);
+    fn add(&mut self, step: &antnav_sim::SimStep) {
+        let p = PowerParts::of(step);
         self.time_s += step.dt_s;
         self.energy[0] += p.motion_w * step.dt_s;
         self.energy[1] += p.standby_w * step.dt_s;
@@ -174,7 +174,6 @@ fn measure(
     let dt = sim.dt_s();
     let skip = (skip_s / dt).round() as u64;
     let take = ((window_s / dt).round() as u64).max(1);
-    let model = sim.model().clone();
     for _ in 0..skip {
         sim.step(command);
     }
@@ -187,7 +186,7 @@ fn measure(
                 "the robot touched an obstacle on the empty calibration floor",
             ));
         }
-        w.add(&s, &model);
+        w.add(&s);
     }
     Ok(w)
 }

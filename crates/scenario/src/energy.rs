@@ -1,7 +1,6 @@
 //! Power and energy as a run accounts them: the parts the simulator reports, the basis the
 //! paper's E is computed on, and the rotation-in-place classification of Eq. 28's `t_θ`.
 
-use antnav_robot::DiffDriveModel;
 use antnav_sim::SimStep;
 use serde::Serialize;
 
@@ -17,9 +16,8 @@ pub struct PowerParts {
 }
 
 impl PowerParts {
-    /// The parts the simulator reports for `step` (`model` is the robot it simulates).
-    pub fn of(step: &SimStep, model: &DiffDriveModel) -> Self {
-        let _ = model;
+    /// The parts the simulator reports for `step`.
+    pub fn of(step: &SimStep) -> Self {
         Self {
             motion_w: step.power_motion_w,
             standby_w: step.power_standby_w,

@@ -776,25 +776,26 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
             .goal_yaw_rad
             .map_or(0.0, |g| metrics::wrap_angle_rad(g - last_heading).abs());
     let planned_length_m = polyline_length(&path_m);
-    let analytic = metrics::energy(
+    let approach_s = approach_extra_time_s(planned_length_m, &tracker_params, cruise_mps);
+    let analytic = predicted_energy(
+        &calibration,
+        spec.energy_basis,
         planned_length_m,
         planned_quality.total_heading_change_rad + align_rad,
         planned_quality.turns,
-        &constants,
+        approach_s,
     )?;
-    let approach_s = approach_extra_time_s(planned_length_m, &tracker_params, cruise_mps);
-    let approach_j = approach_s * calibration.rest_power.on(spec.energy_basis);
     let planned_safety = polyline_safety(&path_m, &raw, &field, &safety)?;
     let r_analytic = metrics::objective(
         &spec.weights,
         planned_length_m,
         planned_safety,
-        analytic.total + constants.mu2_j_per_turn + approach_j,
-        analytic.t_translate_s + analytic.t_rotate_s + approach_s,
+        analytic.energy_j,
+        analytic.time_s,
     )?;
     let timeout_s = spec
         .timeout_s
-        .unwrap_or(60.0 + 3.0 * (analytic.t_translate_s + analytic.t_rotate_s));
+        .unwrap_or(60.0 + 3.0 * (analytic.time_s - approach_s));
 
     // Drive.
     let mut tracker = Tracker::new(tracker_params.clone(), limits)?;
@@ -879,7 +880,7 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
         let ts = Instant::now();
         for _ in 0..steps_per_tick {
             let step = sim.step(command);
-            let power = PowerParts::of(&step, &spec.robot);
+            let power = PowerParts::of(&step);
             let p_w = power.on(spec.energy_basis);
             energy += p_w * step.dt_s;
             parts_j[0] += power.motion_w * step.dt_s;
@@ -971,7 +972,7 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
         energy_motion_j: parts_j[0],
         energy_standby_j: parts_j[1],
         energy_baseline_j: parts_j[2],
-        e_analytic_j: Some(analytic.total + constants.mu2_j_per_turn + approach_j),
+        e_analytic_j: Some(analytic.energy_j),
         r_analytic: Some(r_analytic),
         r_measured: Some(r_measured),
         planning_time_s: stages.planning_s,
@@ -1027,18 +1028,44 @@ pub fn polyline_length(points: &[Point2<f64>]) -> f64 {
 /// the motion part alone with `energy_motion_j`.
 pub fn analytic_energy_on(output: &RunOutput, basis: EnergyBasis) -> Option<f64> {
     let processed = output.processed.as_ref()?;
-    let constants = output.calibration.constants(basis);
-    let length_m = output.result.planned_length_m?;
-    let e = metrics::energy(
-        length_m,
+    predicted_energy(
+        &output.calibration,
+        basis,
+        output.result.planned_length_m?,
         processed.after.total_heading_change_rad + output.alignment_rad,
         processed.after.turns,
-        &constants,
+        output.approach_extra_s,
     )
-    .ok()?;
-    Some(
-        e.total
+    .ok()
+    .map(|p| p.energy_j)
+}
+
+/// The analytic prediction of a run on `basis`: energy and time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Prediction {
+    /// J.
+    energy_j: f64,
+    /// `t_L + t_θ` plus the approach's extra time, s.
+    time_s: f64,
+}
+
+/// Eq. 24-28 with the calibrated constants over a path of `length_m` with `heading_change_rad`
+/// turned in `turns` turns, plus one stop-and-go `μ2` for starting from rest and stopping, plus
+/// `approach_s` of the tracker's approach regulation charged at the power at rest.
+fn predicted_energy(
+    calibration: &EnergyCalibration,
+    basis: EnergyBasis,
+    length_m: f64,
+    heading_change_rad: f64,
+    turns: usize,
+    approach_s: f64,
+) -> Result<Prediction, ScenarioError> {
+    let constants = calibration.constants(basis);
+    let e = metrics::energy(length_m, heading_change_rad, turns, &constants)?;
+    Ok(Prediction {
+        energy_j: e.total
             + constants.mu2_j_per_turn
-            + output.approach_extra_s * output.calibration.rest_power.on(basis),
-    )
+            + approach_s * calibration.rest_power.on(basis),
+        time_s: e.t_translate_s + e.t_rotate_s + approach_s,
+    })
 }
