@@ -126,7 +126,7 @@ pub(crate) struct Transition<'a> {
 }
 
 /// The result of one walk.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct AntWalk {
     /// The path's cells from S to T (empty when the ant failed).
     pub cells: Vec<u32>,
@@ -155,7 +155,10 @@ impl AntWalk {
 /// Reusable buffers of one walk; reused across ants and iterations so a step allocates nothing.
 #[derive(Debug, Clone)]
 pub(crate) struct AntScratch {
+    /// The tabu list: `mark[c] == token` for the cells of the current walk.
     mark: Vec<u32>,
+    /// The index of the sentinel cell (`Topology::cells`).
+    sentinel: usize,
     token: u32,
     path: Vec<u32>,
     dirs: Vec<u8>,
@@ -165,8 +168,10 @@ impl AntScratch {
     /// Buffers for a map of `cells` cells.
     pub fn new(cells: usize) -> Self {
         Self {
-            // One more: the sentinel cell of `Topology::neighbours`.
-            mark: vec![0; cells + 1],
+            // One more: the sentinel cell of `Topology::neighbours`; rounded up to a power of
+            // two so that a masked index needs no bounds check.
+            mark: vec![0; (cells + 1).next_power_of_two()],
+            sentinel: cells,
             token: 0,
             path: Vec::new(),
             dirs: Vec::new(),
@@ -179,7 +184,7 @@ impl AntScratch {
             self.token = 0;
         }
         self.token += 1;
-        if let Some(sentinel) = self.mark.last_mut() {
+        if let Some(sentinel) = self.mark.get_mut(self.sentinel) {
             *sentinel = self.token;
         }
         self.path.clear();
@@ -322,10 +327,11 @@ impl<'a> Transition<'a> {
         }
     }
 
-    /// The score `α ln τ + β ln η` of the move `cell → j` in `dir`, heuristic variant `v`.
+    /// `ln η` of the move in `dir` onto `j`, heuristic variant `v`, from the memo when there
+    /// is one.
     #[inline]
-    fn score(&self, cell: usize, dir: usize, j: usize, v: usize) -> f64 {
-        let ln_eta = match self.ln_eta_memo {
+    fn ln_eta_of(&self, dir: usize, j: usize, v: usize) -> f64 {
+        match self.ln_eta_memo {
             Some(memo) => {
                 let slot = &memo.bits[j * MAX_VARIANTS + v];
                 let cached = f64::from_bits(slot.load(Ordering::Relaxed));
@@ -338,74 +344,101 @@ impl<'a> Transition<'a> {
                 }
             }
             None => self.ln_eta(j, is_diagonal(dir), v >> 1),
-        };
-        self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta
+        }
     }
 
     /// One ant's walk from S (see the module docs).
+    #[cfg(test)]
     pub fn walk(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch) -> AntWalk {
+        let mut out = AntWalk::default();
+        self.walk_into(rng, s, &mut out);
+        out
+    }
+
+    /// One ant's walk from S (see the module docs), written into `out` (its buffers are
+    /// reused, so a walk allocates only when a path is longer than any before it).
+    pub fn walk_into(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch, out: &mut AntWalk) {
         let topo = self.topo;
         let token = s.begin();
         let goal = topo.goal;
         let mut cur = topo.start;
-        s.mark[cur as usize] = token;
-        s.path.push(cur);
+        let AntScratch {
+            mark, path, dirs, ..
+        } = s;
+        // `mark.len()` is a power of two above every cell index.
+        let mask = mark.len() - 1;
+        let mark = &mut mark[..=mask];
+        mark[cur as usize & mask] = token;
+        path.push(cur);
         let mut steps = 0u64;
-        let failed = |steps| AntWalk {
-            cells: Vec::new(),
-            straight: 0,
-            diagonal: 0,
-            dirs: Vec::new(),
-            steps,
+        // The last move's direction + 1 (0 before the first move): the row of `variants`.
+        let mut previous = 0usize;
+        let mut cand_dir = [0u8; 8];
+        let mut cand_s = [0.0f64; 8];
+        let failed = |out: &mut AntWalk, steps| {
+            out.cells.clear();
+            out.dirs.clear();
+            out.straight = 0;
+            out.diagonal = 0;
+            out.steps = steps;
         };
         while cur != goal {
             if steps >= self.max_steps {
-                return failed(steps);
+                return failed(out, steps);
             }
             let ci = cur as usize;
             let to_goal = topo.goal_dir[ci];
-            let mut cand_dir = [0u8; 8];
-            let mut cand_s = [0.0f64; 8];
+            steps += 1;
+            if to_goal < 8 {
+                // T is a neighbour: the limit of Eq. 3 and 12 at j = T.
+                let dir = to_goal as usize;
+                cur = topo.step(cur, dir);
+                mark[cur as usize & mask] = token;
+                path.push(cur);
+                dirs.push(dir as u8);
+                previous = dir + 1;
+                continue;
+            }
+            let row = &self.variants[previous];
+            let (Some(nbr), Some(ln_tau)) = (topo.neighbours_of(ci), self.field.ln_tau_of(ci))
+            else {
+                return failed(out, steps);
+            };
+            // The allowed moves onto cells off the tabu list, without branches: a move that
+            // is not allowed leads to the sentinel cell, always on the list.
+            let mut bits = 0u32;
+            for (d, &j) in nbr.iter().enumerate() {
+                bits |= u32::from(mark[j as usize & mask] != token) << d;
+            }
             let mut n = 0usize;
             let mut best = 0usize;
-            if to_goal >= 8 {
-                let row = &self.variants[s.dirs.last().map_or(0, |&d| d as usize + 1)];
-                // The allowed moves onto cells off the tabu list, without branches: a move
-                // that is not allowed leads to the sentinel cell, always on the list.
-                let nbr = &topo.neighbours[ci * 8..ci * 8 + 8];
-                let mut bits = 0u8;
-                for (d, &j) in nbr.iter().enumerate() {
-                    bits |= u8::from(s.mark[j as usize] != token) << d;
-                }
-                // In the order of `MOVES`.
-                while bits != 0 {
-                    let d = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let j = nbr[d] as usize;
-                    let score = self.score(ci, d, j, row[d] as usize);
-                    cand_dir[n] = d as u8;
-                    cand_s[n] = score;
-                    // Ties go to the first candidate (the order of `MOVES`).
-                    best = if score > cand_s[best] { n } else { best };
-                    n += 1;
-                }
+            // In the order of `MOVES`.
+            while bits != 0 {
+                let d = bits.trailing_zeros() as usize & 7;
+                bits &= bits - 1;
+                let ln_eta = self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
+                // α ln τ + β ln η, in this order (every pinned outcome depends on it).
+                let score = self.alpha * ln_tau[d] + self.beta * ln_eta;
+                cand_dir[n & 7] = d as u8;
+                cand_s[n & 7] = score;
+                // Ties go to the first candidate (the order of `MOVES`).
+                best = if score > cand_s[best & 7] { n } else { best };
+                n += 1;
             }
-            steps += 1;
-            let dir = if to_goal < 8 {
-                to_goal as usize
-            } else if n == 0 {
+            let dir = if n == 0 {
                 if self.dead_end == DeadEnd::Die {
-                    return failed(steps);
+                    return failed(out, steps);
                 }
                 // Dead end: step back; the dead cell stays on the tabu list.
-                s.path.pop();
-                s.dirs.pop();
-                match s.path.last() {
+                path.pop();
+                dirs.pop();
+                match path.last() {
                     Some(&p) => {
                         cur = p;
+                        previous = dirs.last().map_or(0, |&d| d as usize + 1);
                         continue;
                     }
-                    None => return failed(steps),
+                    None => return failed(out, steps),
                 }
             } else {
                 let greedy = match self.epsilon0_u32 {
@@ -415,30 +448,42 @@ impl<'a> Transition<'a> {
                 let pick = if greedy {
                     best
                 } else {
-                    let top = cand_s[best];
-                    let mut w = [0.0f64; 8];
-                    let mut total = 0.0;
-                    for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
-                        *wi = (si - top).exp();
-                        total += *wi;
+                    let draw = rng.next_u32();
+                    let top = cand_s[best & 7];
+                    if n == 1 && top.is_finite() {
+                        // One weight exp(0) = 1: the roulette can only pick it.
+                        0
+                    } else {
+                        let mut w = [0.0f64; 8];
+                        let mut total = 0.0;
+                        for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
+                            // exp(0) = 1 exactly: the best candidate costs no `exp`.
+                            *wi = if si == top && top.is_finite() {
+                                1.0
+                            } else {
+                                (si - top).exp()
+                            };
+                            total += *wi;
+                        }
+                        roulette(&w[..n], total, draw)
                     }
-                    roulette(&w[..n], total, rng.next_u32())
                 };
-                cand_dir[pick] as usize
+                cand_dir[pick & 7] as usize
             };
             cur = topo.step(cur, dir);
-            s.mark[cur as usize] = token;
-            s.path.push(cur);
-            s.dirs.push(dir as u8);
+            mark[cur as usize & mask] = token;
+            path.push(cur);
+            dirs.push(dir as u8);
+            previous = dir + 1;
         }
-        let diagonal = s.dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
-        AntWalk {
-            cells: s.path.clone(),
-            straight: s.dirs.len() as u32 - diagonal,
-            diagonal,
-            dirs: s.dirs.clone(),
-            steps,
-        }
+        let diagonal = dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
+        out.cells.clear();
+        out.cells.extend_from_slice(path);
+        out.dirs.clear();
+        out.dirs.extend_from_slice(dirs);
+        out.straight = dirs.len() as u32 - diagonal;
+        out.diagonal = diagonal;
+        out.steps = steps;
     }
 }
 

@@ -116,6 +116,8 @@ pub(crate) fn run(
     };
 
     let mut best: Option<Best> = None;
+    // The walks of the current iteration, one per ant; their buffers are reused.
+    let mut walks_buffer: Vec<AntWalk> = Vec::with_capacity(m);
     let mut iterations = Vec::with_capacity(big_k);
     let mut iteration_keys = Vec::with_capacity(big_k);
     let mut best_keys = Vec::with_capacity(big_k);
@@ -142,7 +144,7 @@ pub(crate) fn run(
         {
             m.clear();
         }
-        let walks: Vec<AntWalk> = {
+        {
             let mut transition = Transition::new(
                 &topo,
                 &field,
@@ -156,21 +158,22 @@ pub(crate) fn run(
                 memo.as_ref(),
             );
             transition.dead_end = config.dead_end;
-            (0..m)
-                .into_par_iter()
-                .map(|ant| {
+            walks_buffer.resize_with(m, AntWalk::default);
+            walks_buffer
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(ant, walk)| {
                     let mut rng = ChaCha8Rng::from_seed(key);
                     rng.set_stream(stream_id(k, ant));
                     let taken = pool.lock().ok().and_then(|mut p| p.pop());
                     let mut scratch = taken.unwrap_or_else(|| AntScratch::new(topo.cells));
-                    let walk = transition.walk(&mut rng, &mut scratch);
+                    transition.walk_into(&mut rng, &mut scratch, walk);
                     if let Ok(mut p) = pool.lock() {
                         p.push(scratch);
                     }
-                    walk
-                })
-                .collect()
-        };
+                });
+        }
+        let walks = &walks_buffer;
 
         // Sequential reduction in ant order.
         let mut lengths = Vec::with_capacity(m);

@@ -102,10 +102,10 @@ impl PheromoneField {
         total as f64 / cells.len() as f64
     }
 
-    /// `ln τ` of edge `e`.
+    /// `ln τ` of the eight edges out of `cell` (`None` past the last cell).
     #[inline]
-    pub fn ln_tau(&self, e: usize) -> f64 {
-        self.ln_tau[e]
+    pub fn ln_tau_of(&self, cell: usize) -> Option<&[f64; 8]> {
+        self.ln_tau.get(cell * 8..cell * 8 + 8)?.try_into().ok()
     }
 
     /// `τ` of edge `e`.

@@ -145,6 +145,12 @@ impl Topology {
         }
     }
 
+    /// The eight entries of [`Topology::neighbours`] of `cell` (`None` past the last cell).
+    #[inline]
+    pub fn neighbours_of(&self, cell: usize) -> Option<&[u32; 8]> {
+        self.neighbours.get(cell * 8..cell * 8 + 8)?.try_into().ok()
+    }
+
     /// The neighbour of `cell` in direction `dir` (the move must be allowed).
     #[inline]
     pub fn step(&self, cell: u32, dir: usize) -> u32 {
