@@ -635,4 +635,270 @@ mod tests {
         // β = 0: the first move is a fair coin between right and down.
         assert!(died > 10 && arrived > 10, "{died} died, {arrived} arrived");
     }
+
+    /// ```text
+    /// y=2  . . . T
+    /// y=1  # . . .
+    /// y=0  S . . .
+    /// ```
+    /// No corner cutting. From S only E is allowed ((0,1) is a wall, so NE would cut its
+    /// corner); from (1,0), after that move E, the candidates are E → (2,0), NE → (2,1) and
+    /// N → (1,1): heading changes of 0, π/4 and π/2, all three off T. Distances between cell
+    /// centres: d_jT = √5 for (2,0) and (1,1) (1 and 2 cells apart), √2 for (2,1), and
+    /// d_ST = √(3² + 2²) = √13.
+    fn turn_map() -> Topology {
+        #[rustfmt::skip]
+        let rows = vec![
+            F, F, F, F,
+            O, F, F, F,
+            F, F, F, F,
+        ];
+        let g = OccupancyGrid::from_rows_top_first(4, 3, 1.0, rows).unwrap();
+        let (s, t) = (GridCoord::new(0, 0), GridCoord::new(3, 2));
+        Topology::new(&g, s, t, DiagonalRule::NoCornerCutting)
+    }
+
+    /// Cells of the second decision on [`turn_map`]: (2,0), (2,1), (1,1).
+    const SECOND: [usize; 3] = [2, 6, 5];
+
+    /// The walk's second move on [`turn_map`] as the rules of Eq. 2 and 8 predict it from the
+    /// ant's random stream alone: `cumulative` are the roulette's cumulative probabilities of
+    /// E and NE (N takes the rest), `epsilon` ε0 when the ε-greedy rule is on, with E the
+    /// argmax. Each decision draws one 32-bit word for ε (ε-greedy on) and, unless greedy, one
+    /// for the roulette; the first decision has the single candidate E. `None` for a draw
+    /// within 1e-9 of a boundary, where rounding decides.
+    fn predicted_second_move(seed: u64, cumulative: [f64; 2], epsilon: Option<f64>) -> Option<u8> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let threshold = epsilon.map(|e| (e * 4_294_967_296.0) as u64);
+        let greedy =
+            |rng: &mut ChaCha8Rng| threshold.is_some_and(|t| u64::from(rng.next_u32()) >= t);
+        if !greedy(&mut rng) {
+            rng.next_u32();
+        }
+        if greedy(&mut rng) {
+            return Some(0);
+        }
+        let u = f64::from(rng.next_u32()) / 4_294_967_296.0;
+        if cumulative.iter().any(|c| (u - c).abs() < 1e-9) {
+            return None;
+        }
+        Some(if u < cumulative[0] {
+            0
+        } else if u < cumulative[1] {
+            1
+        } else {
+            2
+        })
+    }
+
+    /// Runs 400 seeds of `tr` on [`turn_map`] and checks every second move against
+    /// [`predicted_second_move`]; each of E, NE and N must occur more than 10 times.
+    fn check_second_moves(tr: &Transition<'_>, cumulative: [f64; 2], epsilon: Option<f64>) {
+        let mut scratch = AntScratch::new(tr.topo.cells);
+        let mut seen = [0usize; 3];
+        let mut boundary = 0;
+        for seed in 0..400 {
+            let walk = tr.walk(&mut ChaCha8Rng::seed_from_u64(seed), &mut scratch);
+            assert!(walk.succeeded(), "seed {seed}");
+            assert_eq!(walk.dirs[0], 0, "seed {seed}: the first move is forced");
+            let Some(want) = predicted_second_move(seed, cumulative, epsilon) else {
+                boundary += 1;
+                continue;
+            };
+            assert_eq!(walk.dirs[1], want, "seed {seed}");
+            seen[want as usize] += 1;
+        }
+        assert!(boundary < 3, "{boundary} draws on a boundary");
+        // Every branch is exercised.
+        assert!(seen.iter().all(|&n| n > 10), "{seen:?}");
+    }
+
+    fn close(a: f64, b: f64) {
+        assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    }
+
+    /// Eq. 3 with β = 2 and uniform τ = 1 (so α ln τ = 0): the weight of a move is
+    /// η^β = 1/d_jT² in the classic code's reading, 1/d_ij² as printed.
+    #[test]
+    fn eq_3_weights_with_beta_2_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        // One memo per model: a memo holds one model's values.
+        let (memo_goal, memo_step) = (EtaMemo::new(topo.cells), EtaMemo::new(topo.cells));
+        let make = |eta, memo| {
+            Transition::new(
+                &topo,
+                &field,
+                1.0,
+                2.0,
+                eta,
+                None,
+                1.0,
+                10.0,
+                100,
+                Some(memo),
+            )
+        };
+        // 1/d_jT: ln η = −ln √5 = −0.804719, −ln √2 = −0.346574.
+        let goal = make(EtaModel::InverseGoal, &memo_goal);
+        close(goal.ln_eta_of(0, SECOND[0], 0), -(5f64.sqrt()).ln());
+        close(goal.ln_eta_of(1, SECOND[1], 0), -(2f64.sqrt()).ln());
+        close(goal.ln_eta_of(2, SECOND[2], 0), -(5f64.sqrt()).ln());
+        // Weights 1/5, 1/2, 1/5 (sum 0.9): P(E) = 0.2/0.9 = 2/9 = 0.222222,
+        // P(E or NE) = 0.7/0.9 = 7/9 = 0.777778.
+        check_second_moves(&goal, [2.0 / 9.0, 7.0 / 9.0], None);
+        // 1/d_ij: weights 1, 1/2, 1 (sum 2.5): cumulative 0.4, 0.6.
+        let step = make(EtaModel::InverseStep, &memo_step);
+        close(step.ln_eta_of(1, SECOND[1], 1), -(2f64.sqrt()).ln());
+        close(step.ln_eta_of(0, SECOND[0], 0), 0.0);
+        check_second_moves(&step, [0.4, 0.6], None);
+    }
+
+    /// The multi-objective heuristic with `turn-angle = heading-change` and fixed δ1 = δ2 = 0.5,
+    /// w = 1, β = 2: Eq. 12's `1 / (δ1 d_ij + δ2 d_jT + w θ)` on the second decision.
+    #[test]
+    fn eq_12_weights_with_the_turn_term_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Fixed,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            None,
+            1.0,
+            10.0,
+            100,
+            Some(&memo),
+        );
+        // Variants after a move E: E = 0 (straight, no turn), NE = 1 + 2·1, N = 0 + 2·2.
+        // E:  0.5·1  + 0.5·√5 + 0      = 0.5 + 1.118034 = 1.618034
+        // NE: 0.5·√2 + 0.5·√2 + π/4    = 1.414214 + 0.785398 = 2.199612
+        // N:  0.5·1  + 0.5·√5 + π/2    = 1.618034 + 1.570796 = 3.188830
+        close(
+            tr.ln_eta_of(0, SECOND[0], 0),
+            -1.618_033_988_749_895f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(1, SECOND[1], 3),
+            -2.199_611_725_770_543f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(2, SECOND[2], 4),
+            -3.188_830_315_544_791_5f64.ln(),
+        );
+        // β = 2: weights 1/1.618034² = 0.381966, 1/2.199612² = 0.206685,
+        // 1/3.188830² = 0.098342; sum 0.686992: cumulative 0.381966/0.686992 = 0.555998 and
+        // 0.588651/0.686992 = 0.856852. (Without the turn term they would be 0.302, 0.698.)
+        check_second_moves(
+            &tr,
+            [0.555_997_668_680_280_4, 0.856_851_951_812_647_7],
+            None,
+        );
+    }
+
+    /// Eq. 13's adaptive δ at the candidate j, k = 50 of K = 100 (factor e^(−0.5) = 0.606531),
+    /// with Eq. 12 as above (w = 1, β = 2): δ2 = 0.606531 · (d_ST − d_jT)/d_ST, δ1 = 1 − δ2.
+    #[test]
+    fn eq_13_adaptive_delta_at_the_candidate_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Adaptive,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            None,
+            50.0,
+            100.0,
+            100,
+            Some(&memo),
+        );
+        // d_ST = √13 = 3.605551.
+        // (2,0), (1,1): d_jT = √5 = 2.236068, δ2 = 0.606531 · 1.369483/3.605551 = 0.230376,
+        //   δ1 = 0.769624; E: 0.769624·1 + 0.230376·2.236068 + 0 = 1.284761;
+        //   N: 1.284761 + π/2 = 2.855557.
+        // (2,1): d_jT = d_ij = √2, so δ1 + δ2 = 1 leaves √2 + π/4 = 2.199612.
+        close(
+            tr.ln_eta_of(0, SECOND[0], 0),
+            -1.284_760_782_932_939_3f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(1, SECOND[1], 3),
+            -2.199_611_725_770_543f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(2, SECOND[2], 4),
+            -2.855_557_109_727_836f64.ln(),
+        );
+        // β = 2: weights 0.605837, 0.206685, 0.122636; sum 0.935157: cumulative 0.647845,
+        // 0.868860.
+        check_second_moves(
+            &tr,
+            [0.647_844_629_199_279_1, 0.868_860_445_205_246_9],
+            None,
+        );
+    }
+
+    /// Eq. 8 with β = 2: with probability 1 − ε0 the argmax of τ^α η^β (here E, weight
+    /// 0.381966 of Eq. 12 above), else the roulette of Eq. 2; ε0 = 0.3 so both occur.
+    #[test]
+    fn the_epsilon_greedy_rule_with_beta_2_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Fixed,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            Some(0.3),
+            1.0,
+            10.0,
+            100,
+            Some(&memo),
+        );
+        check_second_moves(
+            &tr,
+            [0.555_997_668_680_280_4, 0.856_851_951_812_647_7],
+            Some(0.3),
+        );
+        // The greedy branch is taken about 70 % of the time: E in about 0.7 + 0.3 · 0.556.
+        let mut scratch = AntScratch::new(topo.cells);
+        let east = (0..400)
+            .filter(|&seed| {
+                tr.walk(&mut ChaCha8Rng::seed_from_u64(seed), &mut scratch)
+                    .dirs[1]
+                    == 0
+            })
+            .count();
+        // 400 · 0.8668 = 346.7, σ = √(400 · 0.8668 · 0.1332) = 6.8.
+        assert!((320..=372).contains(&east), "{east}");
+    }
 }
