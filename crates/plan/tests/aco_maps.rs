@@ -169,10 +169,26 @@ fn a_greedy_walk_is_caught_in_the_trap_map() {
     }
 }
 
+/// How many of `seeds` give a best length for which `hit` holds, and the lengths.
+fn hits(
+    preset: &str,
+    req: &PlanRequest<'_>,
+    seeds: std::ops::Range<u64>,
+    hit: impl Fn(f64) -> bool,
+) -> (usize, Vec<f64>) {
+    let planner = AcoPlanner::preset(preset, &[]).unwrap();
+    let lengths: Vec<f64> = seeds
+        .map(|seed| planner.plan(req, seed, &mut NoopObserver).unwrap().length_m)
+        .collect();
+    (lengths.iter().filter(|&&l| hit(l)).count(), lengths)
+}
+
 /// A cheap slice of the acceptance table (the full one is `cargo bench --bench aco_table`):
 /// with the paper's M = 50 and K = 100, classic ACO reaches the optimum of the simple map under
-/// both rules, while the greedy transition of Eq. 8 alone (`aco-2`) is caught by the traps of
-/// the trap map and ends far above the optimum.
+/// both rules in most seeds, while the greedy transition of Eq. 8 alone (`aco-2`) is caught by
+/// the traps of the trap map and ends far above the optimum in most seeds. Measured with
+/// seeds 0–9: `aco` at the optimum in 10/10 under either rule; `aco-2` more than 5 above it in
+/// 10/10 (43.2 to 66.8 against 32.142). The assertions ask for at least 8 of 10.
 #[test]
 fn the_trap_map_separates_greedy_from_roulette_transitions() {
     let simple = load(&worlds().join("sim2_simple_20x20.txt"));
@@ -181,50 +197,32 @@ fn the_trap_map_separates_greedy_from_roulette_transitions() {
         (DiagonalRule::CornerCutting, simple.optimum_cut),
     ] {
         let req = PlanRequest::new(&simple.grid, simple.start, simple.goal).with_diagonal(rule);
-        let o = AcoPlanner::preset("aco", &[])
-            .unwrap()
-            .plan(&req, 0, &mut NoopObserver)
-            .unwrap();
-        assert!(
-            (o.length_m - optimum).abs() < 5e-7,
-            "{rule}: {}",
-            o.length_m
-        );
+        let (n, lengths) = hits("aco", &req, 0..10, |l| (l - optimum).abs() < 5e-7);
+        println!("aco on sim2_simple, {rule}: {n}/10 at the optimum {optimum}: {lengths:?}");
+        assert!(n >= 8, "{rule}: {n}/10 at the optimum: {lengths:?}");
     }
     let traps = load(&worlds().join("sim1_traps_20x20.txt"));
     let req = PlanRequest::new(&traps.grid, traps.start, traps.goal);
-    let greedy = AcoPlanner::preset("aco-2", &[])
-        .unwrap()
-        .plan(&req, 0, &mut NoopObserver)
-        .unwrap();
-    assert!(
-        greedy.length_m > traps.optimum_no_cut + 5.0,
-        "{}",
-        greedy.length_m
-    );
+    let optimum = traps.optimum_no_cut;
+    let (n, lengths) = hits("aco-2", &req, 0..10, |l| l > optimum + 5.0);
+    println!("aco-2 on sim1: {n}/10 above {optimum} + 5: {lengths:?}");
+    assert!(n >= 8, "{n}/10 trapped: {lengths:?}");
 }
 
 /// Another slice of that table: on the trap map, the paper's IEACO (all-ant deposit, Eq. 4–5)
 /// settles above the optimum, and `ieaco-asrank` (rank deposit, MMAS restart, Table 5's δ)
-/// reaches it, with the paper's M = 50 and K = 100 (the bench: 0 and 10 of seeds 0–9).
+/// reaches it, with the paper's M = 50 and K = 100. Measured with seeds 0–9: `ieaco` more
+/// than 1 above the optimum in 10/10 (38.7 to 42.1 against 32.142), `ieaco-asrank` at it in
+/// 10/10 (the bench `aco_table` agrees). The assertions ask for at least 8 of 10.
 #[test]
 fn on_the_trap_map_the_rank_deposit_reaches_the_optimum_and_the_paper_s_does_not() {
     let traps = load(&worlds().join("sim1_traps_20x20.txt"));
     let req = PlanRequest::new(&traps.grid, traps.start, traps.goal);
-    let ieaco = AcoPlanner::preset("ieaco", &[]).unwrap();
-    let asrank = AcoPlanner::preset("ieaco-asrank", &[]).unwrap();
-    for seed in 0..3 {
-        let paper = ieaco.plan(&req, seed, &mut NoopObserver).unwrap();
-        assert!(
-            paper.length_m > traps.optimum_no_cut + 1.0,
-            "seed {seed}: {}",
-            paper.length_m
-        );
-        let ranked = asrank.plan(&req, seed, &mut NoopObserver).unwrap();
-        assert!(
-            (ranked.length_m - traps.optimum_no_cut).abs() < 5e-7,
-            "seed {seed}: {}",
-            ranked.length_m
-        );
-    }
+    let optimum = traps.optimum_no_cut;
+    let (above, lengths) = hits("ieaco", &req, 0..10, |l| l > optimum + 1.0);
+    println!("ieaco on sim1: {above}/10 above {optimum} + 1: {lengths:?}");
+    assert!(above >= 8, "{above}/10 above the optimum: {lengths:?}");
+    let (at, lengths) = hits("ieaco-asrank", &req, 0..10, |l| (l - optimum).abs() < 5e-7);
+    println!("ieaco-asrank on sim1: {at}/10 at {optimum}: {lengths:?}");
+    assert!(at >= 8, "{at}/10 at the optimum: {lengths:?}");
 }
