@@ -410,22 +410,7 @@ impl<'a> Transition<'a> {
             for (d, &j) in nbr.iter().enumerate() {
                 bits |= u32::from(mark[j as usize & mask] != token) << d;
             }
-            let mut n = 0usize;
-            let mut best = 0usize;
-            // In the order of `MOVES`.
-            while bits != 0 {
-                let d = bits.trailing_zeros() as usize & 7;
-                bits &= bits - 1;
-                let ln_eta = self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
-                // α ln τ + β ln η, in this order (every pinned outcome depends on it).
-                let score = self.alpha * ln_tau[d] + self.beta * ln_eta;
-                cand_dir[n & 7] = d as u8;
-                cand_s[n & 7] = score;
-                // Ties go to the first candidate (the order of `MOVES`).
-                best = if score > cand_s[best & 7] { n } else { best };
-                n += 1;
-            }
-            let dir = if n == 0 {
+            if bits == 0 {
                 if self.dead_end == DeadEnd::Die {
                     return failed(out, steps);
                 }
@@ -440,33 +425,64 @@ impl<'a> Transition<'a> {
                     }
                     None => return failed(out, steps),
                 }
-            } else {
-                let greedy = match self.epsilon0_u32 {
-                    Some(threshold) => u64::from(rng.next_u32()) >= threshold,
-                    None => false,
-                };
-                let pick = if greedy {
-                    best
-                } else {
-                    let draw = rng.next_u32();
-                    let top = cand_s[best & 7];
-                    if n == 1 && top.is_finite() {
-                        // One weight exp(0) = 1: the roulette can only pick it.
-                        0
-                    } else {
-                        let mut w = [0.0f64; 8];
-                        let mut total = 0.0;
-                        for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
-                            // exp(0) = 1 exactly: the best candidate costs no `exp`.
-                            *wi = if si == top && top.is_finite() {
-                                1.0
-                            } else {
-                                (si - top).exp()
-                            };
-                            total += *wi;
-                        }
-                        roulette(&w[..n], total, draw)
+            }
+            // α ln τ + β ln η, in this order (every pinned outcome depends on it).
+            let score = |d: usize| {
+                self.alpha * ln_tau[d]
+                    + self.beta * self.ln_eta_of(d, nbr[d] as usize, row[d] as usize)
+            };
+            // The ε draw comes first (no draw is taken before it in a step), so the greedy
+            // branch only needs the argmax.
+            let greedy = match self.epsilon0_u32 {
+                Some(threshold) => u64::from(rng.next_u32()) >= threshold,
+                None => false,
+            };
+            let dir = if greedy {
+                // Eq. 8: the argmax, ties to the first candidate (the order of `MOVES`).
+                let mut best_d = bits.trailing_zeros() as usize & 7;
+                bits &= bits - 1;
+                let mut best_s = score(best_d);
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as usize & 7;
+                    bits &= bits - 1;
+                    let s = score(d);
+                    if s > best_s {
+                        best_s = s;
+                        best_d = d;
                     }
+                }
+                best_d
+            } else {
+                // Eq. 2: the roulette, in the order of `MOVES`.
+                let mut n = 0usize;
+                let mut best = 0usize;
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as usize & 7;
+                    bits &= bits - 1;
+                    let s = score(d);
+                    cand_dir[n & 7] = d as u8;
+                    cand_s[n & 7] = s;
+                    best = if s > cand_s[best & 7] { n } else { best };
+                    n += 1;
+                }
+                let draw = rng.next_u32();
+                let top = cand_s[best & 7];
+                let pick = if n == 1 && top.is_finite() {
+                    // One weight exp(0) = 1: the roulette can only pick it.
+                    0
+                } else {
+                    let mut w = [0.0f64; 8];
+                    let mut total = 0.0;
+                    for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
+                        // exp(0) = 1 exactly: the best candidate costs no `exp`.
+                        *wi = if si == top && top.is_finite() {
+                            1.0
+                        } else {
+                            (si - top).exp()
+                        };
+                        total += *wi;
+                    }
+                    roulette(&w[..n], total, draw)
                 };
                 cand_dir[pick & 7] as usize
             };
