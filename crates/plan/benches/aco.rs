@@ -2,8 +2,9 @@
 //!
 //! 1. Criterion: one full run (M = 50, K = 100, default parameters) of the presets `ieaco` and
 //!    `ieaco-asrank` on the 20×20 trap map (`worlds/sim1_traps_20x20.txt`, cell 1 → 400) and
-//!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), single-threaded (inside a
-//!    1-thread rayon pool), no corner cutting. Targets for IEACO: ≤ 5 ms and ≤ 15 ms (median).
+//!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), no corner cutting, inside a
+//!    1-thread rayon pool (the targets: ≤ 5 ms and ≤ 15 ms median) and a 2-thread one.
+//!    `cargo bench -p antnav-plan --bench aco -- 1thread` runs only the single-threaded ones.
 //! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
 //!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
 //!    (the last ten lines of the `.scen`), IEACO with M = 50, K = 100 and a step cap of
@@ -32,29 +33,31 @@ fn unit_map(name: &str) -> OccupancyGrid {
 }
 
 fn colonies(c: &mut Criterion) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    for preset in ["ieaco", "ieaco-asrank"] {
-        let planner = AcoPlanner::preset(preset, &[]).unwrap();
-        let mut group = c.benchmark_group(format!("{preset}_m50_k100_1thread"));
-        group.sample_size(20);
-        group.measurement_time(Duration::from_secs(4));
-        for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {
-            let grid = unit_map(name);
-            let start = coord_from_paper_number(size, size, 1).unwrap();
-            let goal = coord_from_paper_number(size, size, (size * size) as u64).unwrap();
-            let request = PlanRequest::new(&grid, start, goal);
-            let mut seed = 0u64;
-            group.bench_function(name.trim_end_matches(".txt"), |b| {
-                b.iter(|| {
-                    seed += 1;
-                    pool.install(|| planner.plan(&request, seed, &mut NoopObserver).unwrap())
-                })
-            });
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        for preset in ["ieaco", "ieaco-asrank"] {
+            let planner = AcoPlanner::preset(preset, &[]).unwrap();
+            let mut group = c.benchmark_group(format!("{preset}_m50_k100_{threads}thread"));
+            group.sample_size(20);
+            group.measurement_time(Duration::from_secs(4));
+            for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {
+                let grid = unit_map(name);
+                let start = coord_from_paper_number(size, size, 1).unwrap();
+                let goal = coord_from_paper_number(size, size, (size * size) as u64).unwrap();
+                let request = PlanRequest::new(&grid, start, goal);
+                let mut seed = 0u64;
+                group.bench_function(name.trim_end_matches(".txt"), |b| {
+                    b.iter(|| {
+                        seed += 1;
+                        pool.install(|| planner.plan(&request, seed, &mut NoopObserver).unwrap())
+                    })
+                });
+            }
+            group.finish();
         }
-        group.finish();
     }
 }
 
