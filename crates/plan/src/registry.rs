@@ -11,13 +11,19 @@ use crate::{PlanError, Planner};
 const SEARCH_NAMES: &[&str] = &["astar", "dijkstra"];
 
 /// The names [`make_planner`] accepts, in the order reports list them: the exact searches,
-/// then the colony presets.
+/// then the colony presets, then the colony variants the paper compares with.
 pub fn planner_names() -> Vec<&'static str> {
     SEARCH_NAMES
         .iter()
         .chain(crate::aco::PRESET_NAMES)
+        .chain(crate::aco::VARIANT_NAMES)
         .copied()
         .collect()
+}
+
+/// True for the names of colony presets and variants.
+fn is_colony(name: &str) -> bool {
+    crate::aco::PRESET_NAMES.contains(&name) || crate::aco::VARIANT_NAMES.contains(&name)
 }
 
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
@@ -37,7 +43,7 @@ pub fn make_planner(
             reject_overrides(name, overrides)?;
             Ok(Box::new(Dijkstra::new()))
         }
-        preset if crate::aco::PRESET_NAMES.contains(&preset) => {
+        preset if is_colony(preset) => {
             Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
         other => Err(PlanError::InvalidParameter {
@@ -59,7 +65,7 @@ pub fn make_planner_for(
     overrides: &[(String, String)],
     objective: &crate::metrics::MetricsConfig,
 ) -> Result<Box<dyn Planner>, PlanError> {
-    if crate::aco::PRESET_NAMES.contains(&name) {
+    if is_colony(name) {
         return Ok(Box::new(crate::aco::AcoPlanner::preset_for(
             name, overrides, objective,
         )?));

@@ -50,6 +50,16 @@ pub(crate) enum EtaModel {
         /// Coefficient of θ.
         angle_weight: f64,
     },
+    /// MAACO's heuristic (Wu et al. 2023): `1 / (g d_Sj + h d_jT + a c_j)`, see
+    /// [`super::variants::maaco_ln_eta`].
+    Maaco {
+        /// w_hmax of h.
+        w_hmax: f64,
+        /// w_hmin of h.
+        w_hmin: f64,
+        /// a, the weight of the turning cost.
+        turn_weight: f64,
+    },
 }
 
 impl EtaModel {
@@ -72,7 +82,7 @@ impl EtaModel {
         matches!(
             self,
             EtaModel::MultiObjective { delta, .. } if *delta != DeltaRule::Fixed
-        )
+        ) || matches!(self, EtaModel::Maaco { .. })
     }
 
     /// The model for a base heuristic.
@@ -96,7 +106,8 @@ impl EtaModel {
             EtaModel::MultiObjective {
                 turn: TurnAngle::HeadingChange,
                 ..
-            } => (dir & 1) + 2 * previous.map_or(0, |p| turn_class(p, dir)),
+            }
+            | EtaModel::Maaco { .. } => (dir & 1) + 2 * previous.map_or(0, |p| turn_class(p, dir)),
         }
     }
 }
@@ -123,6 +134,13 @@ pub(crate) struct Transition<'a> {
     pub max_steps: u64,
     /// What the ant does at a dead end.
     pub dead_end: DeadEnd,
+    /// The iteration k (MAACO's heuristic reads it).
+    iteration: f64,
+    /// An extra score per directed edge added to `α ln τ + β ln η` (IAACO's `λ ln μ + ln ξ`).
+    pub guide: Option<&'a [f64]>,
+    /// MAACO's candidate set: per cell the directions by angle to the goal, and how many of
+    /// the allowed moves to keep.
+    pub candidates: Option<(&'a [[u8; 8]], usize)>,
 }
 
 /// The result of one walk.
@@ -256,6 +274,9 @@ impl<'a> Transition<'a> {
             variants: eta.variant_table(),
             max_steps,
             dead_end: DeadEnd::Backtrack,
+            iteration: k,
+            guide: None,
+            candidates: None,
         }
     }
 
@@ -305,6 +326,28 @@ impl<'a> Transition<'a> {
                 };
                 -(d1 * step + d2 * d_jt + angle_weight * theta).ln()
             }
+            EtaModel::Maaco {
+                w_hmax,
+                w_hmin,
+                turn_weight,
+            } => {
+                let (s, c) = (self.topo.coord(self.topo.start), self.topo.coord(j as u32));
+                let d_sj = (c.x as f64 - s.x as f64).hypot(c.y as f64 - s.y as f64);
+                let h = super::schedule::maaco_goal_weight(
+                    self.iteration,
+                    d_jt,
+                    self.topo.d_st,
+                    w_hmax,
+                    w_hmin,
+                );
+                super::variants::maaco_ln_eta(
+                    h,
+                    d_sj,
+                    d_jt,
+                    turn_weight,
+                    class as f64 * std::f64::consts::FRAC_PI_4,
+                )
+            }
         }
     }
 
@@ -339,7 +382,11 @@ impl<'a> Transition<'a> {
             }
             None => self.ln_eta(j, is_diagonal(dir), v >> 1),
         };
-        self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta
+        let score = self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta;
+        match self.guide {
+            Some(g) => score + g[cell * 8 + dir],
+            None => score,
+        }
     }
 
     /// One ant's walk from S (see the module docs).
@@ -376,6 +423,9 @@ impl<'a> Transition<'a> {
                 let mut bits = 0u8;
                 for (d, &j) in nbr.iter().enumerate() {
                     bits |= u8::from(s.mark[j as usize] != token) << d;
+                }
+                if let Some((order, limit)) = self.candidates {
+                    bits = super::variants::limit_candidates(bits, &order[ci], limit);
                 }
                 // In the order of `MOVES`.
                 while bits != 0 {

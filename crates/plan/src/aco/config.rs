@@ -7,6 +7,8 @@
 use crate::PlanError;
 use crate::metrics::MetricsConfig;
 
+use super::variants::VariantConfig;
+
 /// The baseline heuristic of Eq. 3, used when the multi-objective heuristic (Sec. 4.4) is off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BaseHeuristic {
@@ -252,6 +254,9 @@ pub struct AcoConfig {
     pub weight_cache: WeightCache,
     /// `dead-end`: what an ant does at a dead end (`backtrack`, the default, or `die`).
     pub dead_end: DeadEnd,
+    /// The rules of the variants the paper compares with (IAACO, IACO, MAACO, HGA-ACO), each
+    /// its own option; all off except in those presets (see [`super::variants`]).
+    pub variant: VariantConfig,
 }
 
 impl Default for AcoConfig {
@@ -259,6 +264,10 @@ impl Default for AcoConfig {
         Self::ieaco()
     }
 }
+
+/// The presets of the variants the paper compares IEACO with (see
+/// [`AcoConfig::variant_preset`]), in the order reports list them.
+pub const VARIANT_NAMES: &[&str] = &["iaco", "iaaco", "maaco", "hga-aco"];
 
 /// The presets' names, in the order reports list them.
 /// The first seven are the paper's Table 2 ladder; `ieaco-asrank` is our variant (see
@@ -356,6 +365,7 @@ impl AcoConfig {
             max_steps: None,
             weight_cache: WeightCache::Auto,
             dead_end: DeadEnd::Backtrack,
+            variant: VariantConfig::default(),
         }
     }
 
@@ -378,6 +388,9 @@ impl AcoConfig {
     /// towards the optimum. They were picked on the maps of that bench (about forty variants
     /// measured) and then checked on five maps drawn afterwards; README.md has the figures.
     pub fn preset(name: &str) -> Option<Self> {
+        if let Some(c) = Self::variant_preset(name) {
+            return Some(c);
+        }
         if name == "ieaco-asrank" {
             let mut c = Self::preset("ieaco")?;
             c.deposit = DepositRule::Rank;
@@ -397,9 +410,74 @@ impl AcoConfig {
         Some(c)
     }
 
+    /// The presets of the variants the paper compares IEACO with ([`VARIANT_NAMES`]); the
+    /// rules, their sources and every guessed detail are in [`super::variants`].
+    ///
+    /// - `iaaco` (Miao et al. 2021; paper Table 5): M = 50, K = 100, α = 1, β = 7, Q = 2.5;
+    ///   heuristic `1/(σ1 d_ij + σ2 d_jG)` with σ1 = 0.1, σ2 = 0.9 (Eq. 12's form with
+    ///   fixed δ1, δ2 and no angle term) decayed by ε(k); angle guidance μ^λ, λ = 7;
+    ///   obstacle exclusion ξ, R_s = 0.5 m; q0(k) with δ0 = 0.15; ρ = κ L_SG / J_best,
+    ///   κ = 0.9 (ρ = 0.2 before any path is found, Table 5's ACO value: **guessed**); every
+    ///   successful ant deposits Q/L, the best is rewarded and the worst penalised;
+    ///   τ ≥ 0.1; ants ranked by J with K_L = 0.7, K_S = 0.1, K_E = 0.2.
+    /// - `iaco` (Table 5): `iaaco` with the adaptive switches off: no ε(k) decay,
+    ///   q0 = δ0 = 0.15 fixed, ρ = 0.2 fixed (Table 5 prints no ρ for IACO; ACO's 0.2 is
+    ///   **guessed**).
+    /// - `maaco` (Wu et al. 2023; paper Table 10): α = 1, β = 7, Q = 1, ρ = 0.3 (Table 10;
+    ///   `comparators.md` quotes Q = 2.5, ρ = 0.2 from the source, Table 10 wins here);
+    ///   initial pheromone along the S–T line; three candidates closest to the goal
+    ///   direction; the adaptive heuristic with turning cost (w_hmax = 0.9, w_hmin = 0.2,
+    ///   a = 1); piecewise q0 with q0_init = 0.5; max–min bounds by Eq. 17 (**guessed**: the
+    ///   source's own bounds are not public); paths compared by length, then turns.
+    /// - `hga-aco` (Comput. Intell. Neurosci. 2021, 8025730; paper Table 10): the `aco`
+    ///   colony (α = 1, β = 7, Q = 1, ρ = 0.3, every ant deposits, backtracking out of dead
+    ///   ends as its "deadlock elimination") with the genetic step on each iteration's ant
+    ///   paths, Pc = 0.8, Pm = 0.2, fitness constants a = 1, b = 70, A = 100, B = 100. Its
+    ///   "improved pheromone update" is not public: the best offspring deposits `Q/L` on top
+    ///   of the ants' deposit (**guessed**).
+    pub fn variant_preset(name: &str) -> Option<Self> {
+        let mut c = Self::aco();
+        match name {
+            "iaaco" | "iaco" => {
+                c.q = 2.5;
+                c.rho = 0.2;
+                c.multi_objective_heuristic = true;
+                c.delta_rule = DeltaRule::Fixed;
+                c.delta1 = 0.1;
+                c.delta2 = 0.9;
+                c.angle_weight = 0.0;
+                c.variant = if name == "iaaco" {
+                    VariantConfig::iaaco()
+                } else {
+                    VariantConfig::iaco()
+                };
+            }
+            "maaco" => {
+                c.mmas = true;
+                c.variant = VariantConfig::maaco();
+            }
+            "hga-aco" => c.variant = VariantConfig::hga_aco(),
+            _ => return None,
+        }
+        Some(c)
+    }
+
+    /// Every parameter name [`AcoConfig::set`] accepts: [`AcoConfig::PARAMETER_NAMES`], then
+    /// the variants' options ([`VariantConfig::PARAMETER_NAMES`]).
+    pub fn all_parameter_names() -> Vec<&'static str> {
+        Self::PARAMETER_NAMES
+            .iter()
+            .chain(VariantConfig::PARAMETER_NAMES)
+            .copied()
+            .collect()
+    }
+
     /// Sets the parameter `key` (as the CLI spells it) from text.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), PlanError> {
         let v = value.trim();
+        if VariantConfig::knows(key) {
+            return self.variant.set(key, v);
+        }
         match key {
             "ants" => self.ants = parse_count("ants", v)?,
             "iterations" => self.iterations = parse_count("iterations", v)?,
@@ -535,7 +613,7 @@ impl AcoConfig {
                     name: "parameter",
                     reason: format!(
                         "unknown ACO parameter `{other}` (known: {})",
-                        Self::PARAMETER_NAMES.join(", ")
+                        Self::all_parameter_names().join(", ")
                     ),
                 });
             }
@@ -640,6 +718,37 @@ impl AcoConfig {
             return Err(invalid(
                 "max-steps",
                 "the step cap must be at least 1".into(),
+            ));
+        }
+        self.variant.validate()?;
+        self.validate_variant_combinations()
+    }
+
+    /// Rejects combinations of a variant's rule with the IEACO rule it replaces.
+    fn validate_variant_combinations(&self) -> Result<(), PlanError> {
+        let v = &self.variant;
+        if v.q0_rule != super::variants::Q0Rule::Off && self.epsilon_greedy {
+            return Err(invalid(
+                "q0-rule",
+                "a q0 rule replaces the ε-greedy rule of Eq. 8; turn epsilon-greedy off".into(),
+            ));
+        }
+        if v.line_pheromone && self.nonuniform_pheromone {
+            return Err(invalid(
+                "line-pheromone",
+                "MAACO's initial pheromone replaces Eq. 6; turn nonuniform-pheromone off".into(),
+            ));
+        }
+        if v.maaco_heuristic && self.multi_objective_heuristic {
+            return Err(invalid(
+                "maaco-heuristic",
+                "MAACO's heuristic replaces Eq. 12; turn multi-objective-heuristic off".into(),
+            ));
+        }
+        if v.path_index && self.objective_ranking {
+            return Err(invalid(
+                "path-index",
+                "ants are ranked by J or by R (objective-ranking), not both".into(),
             ));
         }
         Ok(())

@@ -29,6 +29,7 @@ use super::pheromone::PheromoneField;
 use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds, tau_min_p_best};
 use super::stats::{convergence, iteration_stats};
 use super::topology::Topology;
+use super::variants::{self, Q0Rule, RhoRule};
 use crate::metrics::{PathMetrics, count_turns};
 use crate::{
     IterationSnapshot, PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats,
@@ -57,6 +58,38 @@ struct Best {
     dirs: Vec<u8>,
     key: f64,
     length_cells: f64,
+    /// Its turns, when MAACO's length-then-turns comparison is on (0 otherwise).
+    turns: usize,
+}
+
+/// True when `(key, turns)` ranks before `(other, other_turns)`: a smaller key, or the same
+/// key and fewer turns (the turns are all 0 unless `tie-break-turns` is on).
+fn better(key: f64, turns: usize, other: f64, other_turns: usize) -> bool {
+    key < other || (key == other && turns < other_turns)
+}
+
+/// IAACO's reward and penalty: the iteration's best ant by key deposits `Q/L_best` more,
+/// the worst `−Q/L_worst` (ties: the first ant). `keys` is NaN for failed ants.
+fn best_worst_deposit(field: &mut PheromoneField, walks: &[AntWalk], keys: &[f64], q: f64) {
+    let ok = || (0..walks.len()).filter(|&a| walks[a].succeeded());
+    let best = ok().min_by(|&a, &b| keys[a].total_cmp(&keys[b]));
+    let worst = ok().rev().max_by(|&a, &b| keys[a].total_cmp(&keys[b]));
+    if let (Some(b), Some(w)) = (best, worst)
+        && b != w
+    {
+        let (wb, ww) = (&walks[b], &walks[w]);
+        deposit_path(field, &wb.cells, &wb.dirs, q / wb.length_cells());
+        deposit_path(field, &ww.cells, &ww.dirs, -q / ww.length_cells());
+    }
+}
+
+/// The bounds of the clamp with a floor on τ (`tau-floor`, 0: none): the larger lower bound.
+fn with_floor(bounds: Option<(f64, f64)>, floor: f64) -> Option<(f64, f64)> {
+    match bounds {
+        _ if floor <= 0.0 => bounds,
+        Some((lo, hi)) => Some((lo.max(floor), hi.max(floor))),
+        None => Some((floor, f64::INFINITY)),
+    }
 }
 
 /// Runs the colony of `config` on `request` (see the module docs).
@@ -70,7 +103,15 @@ pub(crate) fn run(
     validate_request(request)?;
     let grid = request.grid;
     let topo = Topology::new(grid, request.start, request.goal, request.diagonal);
-    let mut field = PheromoneField::new(&topo, config.tau_initial, config.nonuniform_pheromone);
+    let vc = &config.variant;
+    let mut field = if vc.line_pheromone {
+        PheromoneField::from_node_values(
+            &topo,
+            &variants::line_pheromone_nodes(&topo, config.tau_initial),
+        )
+    } else {
+        PheromoneField::new(&topo, config.tau_initial, config.nonuniform_pheromone)
+    };
     if config.mmas_restart != MmasRestart::Off {
         field.keep_initial();
     }
@@ -82,9 +123,26 @@ pub(crate) fn run(
             delta2: config.delta2,
             angle_weight: config.angle_weight,
         }
+    } else if vc.maaco_heuristic {
+        EtaModel::Maaco {
+            w_hmax: vc.w_hmax,
+            w_hmin: vc.w_hmin,
+            turn_weight: vc.turn_cost_weight,
+        }
     } else {
         EtaModel::base(config.heuristic)
     };
+    // IAACO's μ^λ ξ per edge, MAACO's candidate order per cell (variants only).
+    let guide = vc.has_guide().then(|| {
+        let half_cell_m = 0.5 * grid.resolution_m();
+        let clearance_m: Vec<f64> = distance_transform(grid)
+            .as_slice()
+            .iter()
+            .map(|d| d - half_cell_m)
+            .collect();
+        variants::guide_scores(&topo, vc, &clearance_m)
+    });
+    let candidate_order = (vc.candidate_limit > 0).then(|| variants::goal_direction_order(&topo));
     let ranking = if config.objective_ranking {
         let field = distance_transform(grid);
         Ranking::Objective {
@@ -134,9 +192,21 @@ pub(crate) fn run(
         } else {
             (config.alpha, config.beta)
         };
-        let eps0 = config
-            .epsilon_greedy
-            .then(|| epsilon0(kk, kf, config.epsilon_peak, config.epsilon_centre));
+        let beta = if vc.heuristic_decay {
+            beta * super::schedule::heuristic_decay(kk, kf)
+        } else {
+            beta
+        };
+        // The pseudo-random proportional rule greedy with probability q0 is Eq. 8's ε-greedy
+        // rule with ε0 = 1 − q0.
+        let eps0 = match vc.q0_rule {
+            Q0Rule::Off => config
+                .epsilon_greedy
+                .then(|| epsilon0(kk, kf, config.epsilon_peak, config.epsilon_centre)),
+            Q0Rule::Fixed => Some(1.0 - vc.q0),
+            Q0Rule::Decay => Some(1.0 - super::schedule::q0_decay(kk, kf, vc.q0)),
+            Q0Rule::Piecewise => Some(1.0 - super::schedule::q0_piecewise(kk, kf, vc.q0)),
+        };
         if let Some(m) = memo.as_mut()
             && eta.depends_on_iteration()
         {
@@ -156,6 +226,10 @@ pub(crate) fn run(
                 memo.as_ref(),
             );
             transition.dead_end = config.dead_end;
+            transition.guide = guide.as_deref();
+            transition.candidates = candidate_order
+                .as_deref()
+                .map(|order| (order, vc.candidate_limit));
             (0..m)
                 .into_par_iter()
                 .map(|ant| {
@@ -175,6 +249,10 @@ pub(crate) fn run(
         // Sequential reduction in ant order.
         let mut lengths = Vec::with_capacity(m);
         let mut keys = Vec::with_capacity(m);
+        // What `deposit = all` divides Q by: the key, except under the path index J (Q/L).
+        let mut deposit_keys = Vec::with_capacity(m);
+        // Turns per ant, for MAACO's length-then-turns comparison (0 otherwise).
+        let mut turns = vec![0usize; m];
         let mut iteration_best: Option<(usize, f64)> = None;
         for (ant, w) in walks.iter().enumerate() {
             steps_total += w.steps;
@@ -186,29 +264,73 @@ pub(crate) fn run(
             }
             let length = w.length_cells();
             let key = match &ranking {
+                Ranking::Length if vc.path_index => {
+                    variants::path_index(length, &w.dirs, vc.k_length, vc.k_smooth, vc.k_energy)
+                }
                 Ranking::Length => length,
                 Ranking::Objective {
                     clearance_m,
                     config,
                 } => objective_of(&topo, grid, &w.cells, clearance_m, config)?,
             };
+            if vc.tie_break_turns {
+                turns[ant] = variants::turns_and_heading_change(&w.dirs).0;
+            }
             lengths.push(length);
             keys.push(key);
-            if iteration_best.is_none_or(|(_, b)| key < b) {
+            deposit_keys.push(if vc.path_index { length } else { key });
+            if iteration_best.is_none_or(|(b_ant, b)| better(key, turns[ant], b, turns[b_ant])) {
                 iteration_best = Some((ant, key));
             }
         }
         if let Some((ant, key)) = iteration_best
-            && best.as_ref().is_none_or(|b| key < b.key)
+            && best
+                .as_ref()
+                .is_none_or(|b| better(key, turns[ant], b.key, b.turns))
         {
             best = Some(Best {
                 cells: walks[ant].cells.clone(),
                 dirs: walks[ant].dirs.clone(),
                 key,
                 length_cells: walks[ant].length_cells(),
+                turns: turns[ant],
             });
         }
-        iteration_keys.push(iteration_best.map(|(_, key)| key));
+        // HGA-ACO: the genetic step on this iteration's ant paths; its best child competes
+        // for the best path and deposits below. Its draws come from a stream no ant uses.
+        let offspring = if vc.genetic {
+            let parents: Vec<&[u32]> = walks
+                .iter()
+                .filter(|w| w.succeeded())
+                .map(|w| w.cells.as_slice())
+                .collect();
+            let mut rng = ChaCha8Rng::from_seed(key);
+            rng.set_stream(stream_id(k, u32::MAX as usize));
+            variants::genetic_step(&topo, &parents, vc, &mut rng)
+        } else {
+            None
+        };
+        let mut iteration_best_key = iteration_best.map(|(_, key)| key);
+        if let Some(child) = &offspring {
+            let length = child.length_cells();
+            let child_turns = variants::turns_and_heading_change(&child.dirs).0;
+            if iteration_best_key.is_none_or(|b| length < b) {
+                iteration_best_key = Some(length);
+            }
+            if best
+                .as_ref()
+                .is_none_or(|b| better(length, child_turns, b.key, b.turns))
+            {
+                best = Some(Best {
+                    cells: child.cells.clone(),
+                    dirs: child.dirs.clone(),
+                    key: length,
+                    length_cells: length,
+                    turns: child_turns,
+                });
+            }
+        }
+        iteration_keys.push(iteration_best_key);
         best_keys.push(best.as_ref().map(|b| b.key));
 
         // Pheromone update (Eq. 4–5, 14–17).
@@ -220,10 +342,22 @@ pub(crate) fn run(
         } else {
             (config.rho, config.q)
         };
+        let rho = match (vc.rho_rule, &best) {
+            (RhoRule::PathIndex, Some(b)) => super::schedule::rho_path_index(
+                vc.rho_kappa,
+                topo.d_st,
+                b.key,
+                variants::RHO_PATH_INDEX_MAX,
+            ),
+            _ => rho,
+        };
         match config.deposit {
             DepositRule::All | DepositRule::Elitist => {
-                for (w, &key) in walks.iter().zip(&keys) {
-                    if w.succeeded() {
+                let mut successful = deposit_keys.iter();
+                for w in &walks {
+                    if w.succeeded()
+                        && let Some(&key) = successful.next()
+                    {
                         deposit_path(&mut field, &w.cells, &w.dirs, q / key);
                     }
                 }
@@ -280,6 +414,17 @@ pub(crate) fn run(
                 }
             }
         }
+        if vc.best_worst {
+            best_worst_deposit(&mut field, &walks, &keys, q);
+        }
+        if let Some(child) = &offspring {
+            deposit_path(
+                &mut field,
+                &child.cells,
+                &child.dirs,
+                q / child.length_cells(),
+            );
+        }
         let bounds = match (&best, config.mmas) {
             (Some(b), true) => {
                 let (lo, hi) = tau_bounds(topo.d_st, rho, b.length_cells, topo.free_cells);
@@ -293,6 +438,7 @@ pub(crate) fn run(
             }
             _ => None,
         };
+        let bounds = with_floor(bounds, vc.tau_floor);
         if k == 1
             && config.mmas_init_max
             && let Some((_, hi)) = bounds

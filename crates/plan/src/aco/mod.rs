@@ -10,12 +10,15 @@
 //! - `pheromone`: the field on directed edges (Eq. 4–7, 16).
 //! - `engine`: the colony loop, parallel over ants with one RNG stream per (seed,
 //!   iteration, ant).
+//! - [`variants`]: the rules of IAACO, IACO, MAACO and HGA-ACO, the variants the paper
+//!   compares with (presets [`VARIANT_NAMES`]).
 //!
 //! Equation readings follow `shared/docs/paper-notes.md`; where it marks a reading as a choice,
 //! the choice is an option of [`AcoConfig`] with a documented default.
 
 pub mod config;
 pub mod schedule;
+pub mod variants;
 
 mod ant;
 mod engine;
@@ -25,10 +28,21 @@ mod topology;
 
 pub use config::{
     AcoConfig, BaseHeuristic, DeadEnd, DeltaRule, DepositRule, MmasRestart, PRESET_NAMES,
-    TauMinRule, TurnAngle, WeightCache,
+    TauMinRule, TurnAngle, VARIANT_NAMES, WeightCache,
 };
+pub use variants::{Q0Rule, RhoRule, VariantConfig};
 
 use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};
+
+/// Every preset name, the Table 2 ladder and ours, then the variants.
+fn known_presets() -> String {
+    PRESET_NAMES
+        .iter()
+        .chain(VARIANT_NAMES)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(", ")
+}
 
 /// An ant-colony planner: a name (the preset's, for reports) and a validated configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,10 +66,7 @@ impl AcoPlanner {
     pub fn preset(name: &str, overrides: &[(String, String)]) -> Result<Self, PlanError> {
         let config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
             name: "planner",
-            reason: format!(
-                "unknown ACO preset `{name}` (known: {})",
-                PRESET_NAMES.join(", ")
-            ),
+            reason: format!("unknown ACO preset `{name}` (known: {})", known_presets()),
         })?;
         Self::new(name, config.with_overrides(overrides)?)
     }
@@ -70,10 +81,7 @@ impl AcoPlanner {
     ) -> Result<Self, PlanError> {
         let mut config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
             name: "planner",
-            reason: format!(
-                "unknown ACO preset `{name}` (known: {})",
-                PRESET_NAMES.join(", ")
-            ),
+            reason: format!("unknown ACO preset `{name}` (known: {})", known_presets()),
         })?;
         config.objective = *objective;
         Self::new(name, config.with_overrides(overrides)?)

@@ -51,6 +51,28 @@ impl PheromoneField {
         }
     }
 
+    /// Initial pheromone from a value per node: edge i → j starts at `node_tau[j]` (MAACO's
+    /// line pheromone, see [`super::variants::line_pheromone`]). Edges that are not allowed
+    /// hold `ln 0 = −∞`.
+    pub fn from_node_values(topo: &Topology, node_tau: &[f64]) -> Self {
+        let mut ln_tau = vec![f64::NEG_INFINITY; topo.cells * 8];
+        for i in 0..topo.cells {
+            let mask = topo.allowed[i];
+            for d in 0..8 {
+                if mask & (1 << d) != 0 {
+                    let j = topo.step(i as u32, d) as usize;
+                    ln_tau[i * 8 + d] = node_tau[j].ln();
+                }
+            }
+        }
+        Self {
+            delta: vec![0.0; ln_tau.len()],
+            initial: None,
+            ln_tau,
+            touched: Vec::new(),
+        }
+    }
+
     /// Keeps a copy of the field as it is now, for [`PheromoneField::reset`] (a copy as large
     /// as the field, so only plans that may reset it pay for it).
     pub fn keep_initial(&mut self) {
@@ -114,9 +136,10 @@ impl PheromoneField {
         self.ln_tau[e].exp()
     }
 
-    /// Adds `amount` (> 0) to the pending deposit `Δτ` of edge `e` (Eq. 4–5).
+    /// Adds `amount` to the pending deposit `Δτ` of edge `e` (Eq. 4–5). A negative amount (a
+    /// penalty) can take τ to 0 at most, never below; a floor or the MMAS clamp then lifts it.
     pub fn deposit(&mut self, e: usize, amount: f64) {
-        if self.delta[e] == 0.0 {
+        if self.delta[e] == 0.0 && amount != 0.0 {
             self.touched.push(e as u32);
         }
         self.delta[e] += amount;
@@ -131,7 +154,10 @@ impl PheromoneField {
         }
         for &e in &self.touched {
             let e = e as usize;
-            self.ln_tau[e] = (self.ln_tau[e].exp() + self.delta[e]).ln();
+            // `max` keeps a penalty from taking τ below 0; for τ + Δτ > 0 it changes nothing.
+            self.ln_tau[e] = (self.ln_tau[e].exp() + self.delta[e])
+                .max(f64::MIN_POSITIVE)
+                .ln();
             self.delta[e] = 0.0;
         }
         self.touched.clear();

@@ -127,6 +127,58 @@ pub fn start_target_turn_angle(s: [f64; 2], j: [f64; 2], t: [f64; 2]) -> f64 {
     std::f64::consts::PI - cos.acos()
 }
 
+/// IAACO's heuristic decay (Miao et al. 2021): `ε(k) = exp(−2 (k/K)²)`, 1 at k = 0 and
+/// e^−2 ≈ 0.135 at k = K. The engine reads it as the factor of β (see
+/// [`crate::aco::VariantConfig::heuristic_decay`]).
+pub fn heuristic_decay(k: f64, big_k: f64) -> f64 {
+    let u = k / big_k;
+    (-2.0 * u * u).exp()
+}
+
+/// IAACO's pseudo-random proportional rule (Miao et al. 2021): `q0(k) = δ0 exp(−0.5 (k/K)²)`,
+/// the probability of the greedy move.
+pub fn q0_decay(k: f64, big_k: f64, delta0: f64) -> f64 {
+    let u = k / big_k;
+    delta0 * (-0.5 * u * u).exp()
+}
+
+/// MAACO's piecewise q0 (Wu et al. 2023): `(K − k)/K · q0_init` for k < 0.7 K, else
+/// `(k − 0.7 K)/K · q0_init + q0_init / 2`, clamped to [0, 1].
+pub fn q0_piecewise(k: f64, big_k: f64, q0_init: f64) -> f64 {
+    let q = if k < 0.7 * big_k {
+        (big_k - k) / big_k * q0_init
+    } else {
+        (k - 0.7 * big_k) / big_k * q0_init + q0_init / 2.0
+    };
+    q.clamp(0.0, 1.0)
+}
+
+/// IAACO's adaptive evaporation (Miao et al. 2021): `ρ = κ L_SG / J_best`, with L_SG the
+/// straight start–goal distance and J_best the best path's index, capped at `max` (Eq. 4
+/// needs ρ < 1; the cap is ours).
+pub fn rho_path_index(kappa: f64, l_sg: f64, j_best: f64, max: f64) -> f64 {
+    if j_best <= 0.0 {
+        return max;
+    }
+    (kappa * l_sg / j_best).clamp(0.0, max)
+}
+
+/// MAACO's goal weight of the heuristic (Wu et al. 2023), as printed:
+/// `h = w_hmax − (w_hmax − w_hmin) · exp(−k · d_jT) / d_ST`, k the iteration (1..=K), d_ST
+/// clamped to at least one cell, h clamped to [w_hmin, w_hmax]; g = 1 − h. Read literally,
+/// h is w_hmax within `(w_hmax − w_hmin) e^(−k d_jT) / d_ST`: the pull towards T is nearly
+/// constant except next to T in the first iterations.
+pub fn maaco_goal_weight(
+    k: f64,
+    d_jt_cells: f64,
+    d_st_cells: f64,
+    w_hmax: f64,
+    w_hmin: f64,
+) -> f64 {
+    let h = w_hmax - (w_hmax - w_hmin) * (-k * d_jt_cells).exp() / d_st_cells.max(1.0);
+    h.clamp(w_hmin, w_hmax)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,5 +302,51 @@ mod tests {
             start_target_turn_angle([0.0, 0.0], [1.0, 0.0], [1.0, 1.0]),
             PI / 2.0,
         );
+    }
+    #[test]
+    fn iaaco_heuristic_decay_and_q0_are_hand_computed() {
+        close(heuristic_decay(0.0, 100.0), 1.0);
+        close(heuristic_decay(50.0, 100.0), (-0.5f64).exp());
+        close(heuristic_decay(100.0, 100.0), (-2.0f64).exp());
+        close(q0_decay(0.0, 100.0, 0.15), 0.15);
+        close(q0_decay(100.0, 100.0, 0.15), 0.15 * (-0.5f64).exp());
+        close(q0_decay(20.0, 100.0, 0.15), 0.15 * (-0.02f64).exp());
+    }
+
+    #[test]
+    fn iaaco_adaptive_rho_is_hand_computed() {
+        // L_SG = 19√2 on a 20×20 corner-to-corner query, J_best = 30: 0.9 · 26.870 / 30.
+        let l_sg = 19.0 * SQRT_2;
+        close(rho_path_index(0.9, l_sg, 30.0, 0.9), 0.9 * l_sg / 30.0);
+        // A J below κ L_SG would give ρ ≥ 0.9: capped.
+        close(rho_path_index(0.9, l_sg, 20.0, 0.9), 0.9);
+        close(rho_path_index(0.9, l_sg, 0.0, 0.9), 0.9);
+    }
+
+    #[test]
+    fn maaco_q0_schedule_is_piecewise() {
+        // q0_init = 0.5, K = 100.
+        close(q0_piecewise(0.0, 100.0, 0.5), 0.5);
+        close(q0_piecewise(40.0, 100.0, 0.5), 0.3);
+        close(q0_piecewise(69.0, 100.0, 0.5), 0.31 * 0.5);
+        // The second piece starts at q0_init / 2 and climbs to 0.3 · q0_init + q0_init / 2.
+        close(q0_piecewise(70.0, 100.0, 0.5), 0.25);
+        close(q0_piecewise(100.0, 100.0, 0.5), 0.4);
+    }
+
+    #[test]
+    fn maaco_goal_weight_as_printed() {
+        let d_st = 19.0 * SQRT_2;
+        close(
+            maaco_goal_weight(1.0, 2.0, d_st, 0.9, 0.2),
+            0.9 - 0.7 * (-2.0f64).exp() / d_st,
+        );
+        // At T in iteration 1 the whole range over d_ST.
+        close(
+            maaco_goal_weight(1.0, 0.0, d_st, 0.9, 0.2),
+            0.9 - 0.7 / d_st,
+        );
+        // A one-cell query: clamped at w_hmin.
+        close(maaco_goal_weight(0.0, 0.0, 0.5, 0.9, 0.2), 0.2);
     }
 }
