@@ -1032,4 +1032,108 @@ mod tests {
             assert_eq!(*child.cells.last().unwrap(), 4 * w + 5);
         }
     }
+    fn rejected(preset: &str, overrides: &[(&str, &str)]) -> &'static str {
+        let o: Vec<(String, String)> = overrides
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        let base = super::super::AcoConfig::preset(preset).unwrap();
+        match base.with_overrides(&o) {
+            Err(PlanError::InvalidParameter { name, .. }) => name,
+            other => panic!("{overrides:?} must be rejected, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_variant_options_are_rejected_by_name() {
+        let cases: &[(&str, &str)] = &[
+            ("heuristic-decay", "maybe"),
+            ("guidance-exponent", "-1"),
+            ("exclusion-radius", "0"),
+            ("q0", "1.5"),
+            ("q0-rule", "sometimes"),
+            ("rho-rule", "adaptive"),
+            ("rho-kappa", "0"),
+            ("tau-floor", "-0.1"),
+            ("k-length", "-0.1"),
+            ("candidate-limit", "9"),
+            ("candidate-limit", "three"),
+            ("w-hmax", "1.2"),
+            ("turn-cost-weight", "NaN"),
+            ("crossover-rate", "2"),
+            ("mutation-rate", "-0.1"),
+            ("fitness-a", "0"),
+            ("fitness-b", "-1"),
+            ("fitness-big-a", "-1"),
+            ("fitness-big-b", "inf"),
+            ("genetic", "2"),
+            ("line-pheromone", "yes please"),
+        ];
+        for (key, value) in cases {
+            assert_eq!(rejected("maaco", &[(key, value)]), *key, "{key}={value}");
+        }
+        // w_hmin above w_hmax.
+        assert_eq!(rejected("maaco", &[("w-hmin", "0.95")]), "w-hmin");
+        // J with every weight 0.
+        assert_eq!(
+            rejected(
+                "iaaco",
+                &[("k-length", "0"), ("k-smooth", "0"), ("k-energy", "0")]
+            ),
+            "k-length"
+        );
+        // A variant's rule together with the IEACO rule it replaces.
+        assert_eq!(rejected("ieaco", &[("q0-rule", "fixed")]), "q0-rule");
+        assert_eq!(
+            rejected("ieaco", &[("line-pheromone", "true")]),
+            "line-pheromone"
+        );
+        assert_eq!(
+            rejected("ieaco", &[("maaco-heuristic", "true")]),
+            "maaco-heuristic"
+        );
+        let mut r = super::super::AcoConfig::preset("ieaco-r").unwrap();
+        r.objective.energy = Some(crate::metrics::tests::energy());
+        r.validate().unwrap();
+        r.variant.path_index = true;
+        let Err(PlanError::InvalidParameter { name, .. }) = r.validate() else {
+            panic!("path-index with objective-ranking accepted");
+        };
+        assert_eq!(name, "path-index");
+        // An unknown key lists the variants' options too.
+        let mut c = super::super::AcoConfig::aco();
+        let Err(PlanError::InvalidParameter { name, reason }) = c.set("candidates", "3") else {
+            panic!("unknown key accepted");
+        };
+        assert_eq!(name, "parameter");
+        assert!(
+            reason.contains("candidate-limit") && reason.contains("ants"),
+            "{reason}"
+        );
+    }
+
+    #[test]
+    fn every_variant_option_can_be_set() {
+        let value = |name: &str| match name {
+            "q0-rule" => "piecewise",
+            "rho-rule" => "path-index",
+            "candidate-limit" => "5",
+            "heuristic-decay" | "angle-guidance" | "obstacle-exclusion" | "best-worst"
+            | "path-index" | "line-pheromone" | "maaco-heuristic" | "tie-break-turns"
+            | "genetic" => "true",
+            "w-hmin" => "0.3",
+            _ => "0.45",
+        };
+        for name in VariantConfig::PARAMETER_NAMES {
+            let mut c = super::super::AcoConfig::aco();
+            let before = c.clone();
+            c.set(name, value(name)).unwrap();
+            assert_ne!(c, before, "setting {name} changed nothing");
+            c.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        assert_eq!(
+            super::super::AcoConfig::all_parameter_names().len(),
+            super::super::AcoConfig::PARAMETER_NAMES.len() + VariantConfig::PARAMETER_NAMES.len()
+        );
+    }
 }
