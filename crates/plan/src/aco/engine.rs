@@ -15,6 +15,8 @@
 //! **Randomness.** The plan's seed gives one ChaCha8 key (`seed_from_u64`); ant m of iteration k
 //! uses that key with stream number `k << 32 | m` (ChaCha's 64-bit nonce), from word 0. Streams are independent
 //! and fixed by (seed, k, m) alone.
+//! HGA-ACO's genetic step (`genetic`) draws from stream `k << 32 | 0xFFFF_FFFF`, after the
+//! walks, in one thread.
 
 use std::sync::Mutex;
 
