@@ -144,7 +144,7 @@ pub(crate) struct Transition<'a> {
 }
 
 /// The result of one walk.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct AntWalk {
     /// The path's cells from S to T (empty when the ant failed).
     pub cells: Vec<u32>,
@@ -173,7 +173,10 @@ impl AntWalk {
 /// Reusable buffers of one walk; reused across ants and iterations so a step allocates nothing.
 #[derive(Debug, Clone)]
 pub(crate) struct AntScratch {
+    /// The tabu list: `mark[c] == token` for the cells of the current walk.
     mark: Vec<u32>,
+    /// The index of the sentinel cell (`Topology::cells`).
+    sentinel: usize,
     token: u32,
     path: Vec<u32>,
     dirs: Vec<u8>,
@@ -183,8 +186,10 @@ impl AntScratch {
     /// Buffers for a map of `cells` cells.
     pub fn new(cells: usize) -> Self {
         Self {
-            // One more: the sentinel cell of `Topology::neighbours`.
-            mark: vec![0; cells + 1],
+            // One more: the sentinel cell of `Topology::neighbours`; rounded up to a power of
+            // two so that a masked index needs no bounds check.
+            mark: vec![0; (cells + 1).next_power_of_two()],
+            sentinel: cells,
             token: 0,
             path: Vec::new(),
             dirs: Vec::new(),
@@ -197,7 +202,7 @@ impl AntScratch {
             self.token = 0;
         }
         self.token += 1;
-        if let Some(sentinel) = self.mark.last_mut() {
+        if let Some(sentinel) = self.mark.get_mut(self.sentinel) {
             *sentinel = self.token;
         }
         self.path.clear();
@@ -365,10 +370,11 @@ impl<'a> Transition<'a> {
         }
     }
 
-    /// The score `α ln τ + β ln η` of the move `cell → j` in `dir`, heuristic variant `v`.
+    /// `ln η` of the move in `dir` onto `j`, heuristic variant `v`, from the memo when there
+    /// is one.
     #[inline]
-    fn score(&self, cell: usize, dir: usize, j: usize, v: usize) -> f64 {
-        let ln_eta = match self.ln_eta_memo {
+    fn ln_eta_of(&self, dir: usize, j: usize, v: usize) -> f64 {
+        match self.ln_eta_memo {
             Some(memo) => {
                 let slot = &memo.bits[j * MAX_VARIANTS + v];
                 let cached = f64::from_bits(slot.load(Ordering::Relaxed));
@@ -381,81 +387,112 @@ impl<'a> Transition<'a> {
                 }
             }
             None => self.ln_eta(j, is_diagonal(dir), v >> 1),
-        };
-        let score = self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta;
-        match self.guide {
-            Some(g) => score + g[cell * 8 + dir],
-            None => score,
         }
     }
 
     /// One ant's walk from S (see the module docs).
+    #[cfg(test)]
     pub fn walk(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch) -> AntWalk {
+        let mut out = AntWalk::default();
+        self.walk_into(rng, s, &mut out);
+        out
+    }
+
+    /// One ant's walk from S (see the module docs), written into `out` (its buffers are
+    /// reused, so a walk allocates only when a path is longer than any before it).
+    pub fn walk_into(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch, out: &mut AntWalk) {
         let topo = self.topo;
         let token = s.begin();
         let goal = topo.goal;
         let mut cur = topo.start;
-        s.mark[cur as usize] = token;
-        s.path.push(cur);
+        let AntScratch {
+            mark, path, dirs, ..
+        } = s;
+        // `mark.len()` is a power of two above every cell index.
+        let mask = mark.len() - 1;
+        let mark = &mut mark[..=mask];
+        mark[cur as usize & mask] = token;
+        path.push(cur);
         let mut steps = 0u64;
-        let failed = |steps| AntWalk {
-            cells: Vec::new(),
-            straight: 0,
-            diagonal: 0,
-            dirs: Vec::new(),
-            steps,
+        // The last move's direction + 1 (0 before the first move): the row of `variants`.
+        let mut previous = 0usize;
+        let mut cand_dir = [0u8; 8];
+        let mut cand_s = [0.0f64; 8];
+        let failed = |out: &mut AntWalk, steps| {
+            out.cells.clear();
+            out.dirs.clear();
+            out.straight = 0;
+            out.diagonal = 0;
+            out.steps = steps;
         };
         while cur != goal {
             if steps >= self.max_steps {
-                return failed(steps);
+                return failed(out, steps);
             }
             let ci = cur as usize;
             let to_goal = topo.goal_dir[ci];
-            let mut cand_dir = [0u8; 8];
-            let mut cand_s = [0.0f64; 8];
+            steps += 1;
+            if to_goal < 8 {
+                // T is a neighbour: the limit of Eq. 3 and 12 at j = T.
+                let dir = to_goal as usize;
+                cur = topo.step(cur, dir);
+                mark[cur as usize & mask] = token;
+                path.push(cur);
+                dirs.push(dir as u8);
+                previous = dir + 1;
+                continue;
+            }
+            let row = &self.variants[previous];
+            let (Some(nbr), Some(ln_tau)) = (topo.neighbours_of(ci), self.field.ln_tau_of(ci))
+            else {
+                return failed(out, steps);
+            };
+            // The allowed moves onto cells off the tabu list, without branches: a move that
+            // is not allowed leads to the sentinel cell, always on the list.
+            let mut bits = 0u32;
+            for (d, &j) in nbr.iter().enumerate() {
+                bits |= u32::from(mark[j as usize & mask] != token) << d;
+            }
+            if let Some((order, limit)) = self.candidates {
+                bits = u32::from(super::variants::limit_candidates(
+                    bits as u8, &order[ci], limit,
+                ));
+            }
             let mut n = 0usize;
             let mut best = 0usize;
-            if to_goal >= 8 {
-                let row = &self.variants[s.dirs.last().map_or(0, |&d| d as usize + 1)];
-                // The allowed moves onto cells off the tabu list, without branches: a move
-                // that is not allowed leads to the sentinel cell, always on the list.
-                let nbr = &topo.neighbours[ci * 8..ci * 8 + 8];
-                let mut bits = 0u8;
-                for (d, &j) in nbr.iter().enumerate() {
-                    bits |= u8::from(s.mark[j as usize] != token) << d;
-                }
-                if let Some((order, limit)) = self.candidates {
-                    bits = super::variants::limit_candidates(bits, &order[ci], limit);
-                }
-                // In the order of `MOVES`.
-                while bits != 0 {
-                    let d = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let j = nbr[d] as usize;
-                    let score = self.score(ci, d, j, row[d] as usize);
-                    cand_dir[n] = d as u8;
-                    cand_s[n] = score;
-                    // Ties go to the first candidate (the order of `MOVES`).
-                    best = if score > cand_s[best] { n } else { best };
-                    n += 1;
-                }
+            // In the order of `MOVES`.
+            while bits != 0 {
+                let d = bits.trailing_zeros() as usize & 7;
+                bits &= bits - 1;
+                let ln_eta = self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
+                // α ln τ + β ln η, in this order (every pinned outcome depends on it).
+                let score = self.alpha * ln_tau[d] + self.beta * ln_eta;
+                // IAACO's λ ln μ + ln ξ (variants only; added after, so the sum above is
+                // unchanged for every other preset).
+                let score = match self.guide {
+                    Some(g) => score + g[ci * 8 + d],
+                    None => score,
+                };
+                cand_dir[n & 7] = d as u8;
+                cand_s[n & 7] = score;
+                // Ties go to the first candidate (the order of `MOVES`).
+                best = if score > cand_s[best & 7] { n } else { best };
+                n += 1;
             }
-            steps += 1;
-            let dir = if to_goal < 8 {
-                to_goal as usize
-            } else if n == 0 {
+            let dir = if n == 0 {
                 if self.dead_end == DeadEnd::Die {
-                    return failed(steps);
+                    return failed(out, steps);
                 }
                 // Dead end: step back; the dead cell stays on the tabu list.
-                s.path.pop();
-                s.dirs.pop();
-                match s.path.last() {
+                path.pop();
+                dirs.pop();
+                match path.last() {
                     Some(&p) => {
                         cur = p;
+                        previous = dirs.last().map_or(0, |&d| d as usize + 1);
                         continue;
                     }
-                    None => return failed(steps),
+                    None => return failed(out, steps),
                 }
             } else {
                 let greedy = match self.epsilon0_u32 {
@@ -465,30 +502,42 @@ impl<'a> Transition<'a> {
                 let pick = if greedy {
                     best
                 } else {
-                    let top = cand_s[best];
-                    let mut w = [0.0f64; 8];
-                    let mut total = 0.0;
-                    for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
-                        *wi = (si - top).exp();
-                        total += *wi;
+                    let draw = rng.next_u32();
+                    let top = cand_s[best & 7];
+                    if n == 1 && top.is_finite() {
+                        // One weight exp(0) = 1: the roulette can only pick it.
+                        0
+                    } else {
+                        let mut w = [0.0f64; 8];
+                        let mut total = 0.0;
+                        for (wi, &si) in w.iter_mut().zip(&cand_s[..n]) {
+                            // exp(0) = 1 exactly: the best candidate costs no `exp`.
+                            *wi = if si == top && top.is_finite() {
+                                1.0
+                            } else {
+                                (si - top).exp()
+                            };
+                            total += *wi;
+                        }
+                        roulette(&w[..n], total, draw)
                     }
-                    roulette(&w[..n], total, rng.next_u32())
                 };
-                cand_dir[pick] as usize
+                cand_dir[pick & 7] as usize
             };
             cur = topo.step(cur, dir);
-            s.mark[cur as usize] = token;
-            s.path.push(cur);
-            s.dirs.push(dir as u8);
+            mark[cur as usize & mask] = token;
+            path.push(cur);
+            dirs.push(dir as u8);
+            previous = dir + 1;
         }
-        let diagonal = s.dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
-        AntWalk {
-            cells: s.path.clone(),
-            straight: s.dirs.len() as u32 - diagonal,
-            diagonal,
-            dirs: s.dirs.clone(),
-            steps,
-        }
+        let diagonal = dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
+        out.cells.clear();
+        out.cells.extend_from_slice(path);
+        out.dirs.clear();
+        out.dirs.extend_from_slice(dirs);
+        out.straight = dirs.len() as u32 - diagonal;
+        out.diagonal = diagonal;
+        out.steps = steps;
     }
 }
 
@@ -639,5 +688,271 @@ mod tests {
         }
         // β = 0: the first move is a fair coin between right and down.
         assert!(died > 10 && arrived > 10, "{died} died, {arrived} arrived");
+    }
+
+    /// ```text
+    /// y=2  . . . T
+    /// y=1  # . . .
+    /// y=0  S . . .
+    /// ```
+    /// No corner cutting. From S only E is allowed ((0,1) is a wall, so NE would cut its
+    /// corner); from (1,0), after that move E, the candidates are E → (2,0), NE → (2,1) and
+    /// N → (1,1): heading changes of 0, π/4 and π/2, all three off T. Distances between cell
+    /// centres: d_jT = √5 for (2,0) and (1,1) (1 and 2 cells apart), √2 for (2,1), and
+    /// d_ST = √(3² + 2²) = √13.
+    fn turn_map() -> Topology {
+        #[rustfmt::skip]
+        let rows = vec![
+            F, F, F, F,
+            O, F, F, F,
+            F, F, F, F,
+        ];
+        let g = OccupancyGrid::from_rows_top_first(4, 3, 1.0, rows).unwrap();
+        let (s, t) = (GridCoord::new(0, 0), GridCoord::new(3, 2));
+        Topology::new(&g, s, t, DiagonalRule::NoCornerCutting)
+    }
+
+    /// Cells of the second decision on [`turn_map`]: (2,0), (2,1), (1,1).
+    const SECOND: [usize; 3] = [2, 6, 5];
+
+    /// The walk's second move on [`turn_map`] as the rules of Eq. 2 and 8 predict it from the
+    /// ant's random stream alone: `cumulative` are the roulette's cumulative probabilities of
+    /// E and NE (N takes the rest), `epsilon` ε0 when the ε-greedy rule is on, with E the
+    /// argmax. Each decision draws one 32-bit word for ε (ε-greedy on) and, unless greedy, one
+    /// for the roulette; the first decision has the single candidate E. `None` for a draw
+    /// within 1e-9 of a boundary, where rounding decides.
+    fn predicted_second_move(seed: u64, cumulative: [f64; 2], epsilon: Option<f64>) -> Option<u8> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let threshold = epsilon.map(|e| (e * 4_294_967_296.0) as u64);
+        let greedy =
+            |rng: &mut ChaCha8Rng| threshold.is_some_and(|t| u64::from(rng.next_u32()) >= t);
+        if !greedy(&mut rng) {
+            rng.next_u32();
+        }
+        if greedy(&mut rng) {
+            return Some(0);
+        }
+        let u = f64::from(rng.next_u32()) / 4_294_967_296.0;
+        if cumulative.iter().any(|c| (u - c).abs() < 1e-9) {
+            return None;
+        }
+        Some(if u < cumulative[0] {
+            0
+        } else if u < cumulative[1] {
+            1
+        } else {
+            2
+        })
+    }
+
+    /// Runs 400 seeds of `tr` on [`turn_map`] and checks every second move against
+    /// [`predicted_second_move`]; each of E, NE and N must occur more than 10 times.
+    fn check_second_moves(tr: &Transition<'_>, cumulative: [f64; 2], epsilon: Option<f64>) {
+        let mut scratch = AntScratch::new(tr.topo.cells);
+        let mut seen = [0usize; 3];
+        let mut boundary = 0;
+        for seed in 0..400 {
+            let walk = tr.walk(&mut ChaCha8Rng::seed_from_u64(seed), &mut scratch);
+            assert!(walk.succeeded(), "seed {seed}");
+            assert_eq!(walk.dirs[0], 0, "seed {seed}: the first move is forced");
+            let Some(want) = predicted_second_move(seed, cumulative, epsilon) else {
+                boundary += 1;
+                continue;
+            };
+            assert_eq!(walk.dirs[1], want, "seed {seed}");
+            seen[want as usize] += 1;
+        }
+        assert!(boundary < 3, "{boundary} draws on a boundary");
+        // Every branch is exercised.
+        assert!(seen.iter().all(|&n| n > 10), "{seen:?}");
+    }
+
+    fn close(a: f64, b: f64) {
+        assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    }
+
+    /// Eq. 3 with β = 2 and uniform τ = 1 (so α ln τ = 0): the weight of a move is
+    /// η^β = 1/d_jT² in the classic code's reading, 1/d_ij² as printed.
+    #[test]
+    fn eq_3_weights_with_beta_2_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        // One memo per model: a memo holds one model's values.
+        let (memo_goal, memo_step) = (EtaMemo::new(topo.cells), EtaMemo::new(topo.cells));
+        let make = |eta, memo| {
+            Transition::new(
+                &topo,
+                &field,
+                1.0,
+                2.0,
+                eta,
+                None,
+                1.0,
+                10.0,
+                100,
+                Some(memo),
+            )
+        };
+        // 1/d_jT: ln η = −ln √5 = −0.804719, −ln √2 = −0.346574.
+        let goal = make(EtaModel::InverseGoal, &memo_goal);
+        close(goal.ln_eta_of(0, SECOND[0], 0), -(5f64.sqrt()).ln());
+        close(goal.ln_eta_of(1, SECOND[1], 0), -(2f64.sqrt()).ln());
+        close(goal.ln_eta_of(2, SECOND[2], 0), -(5f64.sqrt()).ln());
+        // Weights 1/5, 1/2, 1/5 (sum 0.9): P(E) = 0.2/0.9 = 2/9 = 0.222222,
+        // P(E or NE) = 0.7/0.9 = 7/9 = 0.777778.
+        check_second_moves(&goal, [2.0 / 9.0, 7.0 / 9.0], None);
+        // 1/d_ij: weights 1, 1/2, 1 (sum 2.5): cumulative 0.4, 0.6.
+        let step = make(EtaModel::InverseStep, &memo_step);
+        close(step.ln_eta_of(1, SECOND[1], 1), -(2f64.sqrt()).ln());
+        close(step.ln_eta_of(0, SECOND[0], 0), 0.0);
+        check_second_moves(&step, [0.4, 0.6], None);
+    }
+
+    /// The multi-objective heuristic with `turn-angle = heading-change` and fixed δ1 = δ2 = 0.5,
+    /// w = 1, β = 2: Eq. 12's `1 / (δ1 d_ij + δ2 d_jT + w θ)` on the second decision.
+    #[test]
+    fn eq_12_weights_with_the_turn_term_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Fixed,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            None,
+            1.0,
+            10.0,
+            100,
+            Some(&memo),
+        );
+        // Variants after a move E: E = 0 (straight, no turn), NE = 1 + 2·1, N = 0 + 2·2.
+        // E:  0.5·1  + 0.5·√5 + 0      = 0.5 + 1.118034 = 1.618034
+        // NE: 0.5·√2 + 0.5·√2 + π/4    = 1.414214 + 0.785398 = 2.199612
+        // N:  0.5·1  + 0.5·√5 + π/2    = 1.618034 + 1.570796 = 3.188830
+        close(
+            tr.ln_eta_of(0, SECOND[0], 0),
+            -1.618_033_988_749_895f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(1, SECOND[1], 3),
+            -2.199_611_725_770_543f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(2, SECOND[2], 4),
+            -3.188_830_315_544_791_5f64.ln(),
+        );
+        // β = 2: weights 1/1.618034² = 0.381966, 1/2.199612² = 0.206685,
+        // 1/3.188830² = 0.098342; sum 0.686992: cumulative 0.381966/0.686992 = 0.555998 and
+        // 0.588651/0.686992 = 0.856852. (Without the turn term they would be 0.302, 0.698.)
+        check_second_moves(
+            &tr,
+            [0.555_997_668_680_280_4, 0.856_851_951_812_647_7],
+            None,
+        );
+    }
+
+    /// Eq. 13's adaptive δ at the candidate j, k = 50 of K = 100 (factor e^(−0.5) = 0.606531),
+    /// with Eq. 12 as above (w = 1, β = 2): δ2 = 0.606531 · (d_ST − d_jT)/d_ST, δ1 = 1 − δ2.
+    #[test]
+    fn eq_13_adaptive_delta_at_the_candidate_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Adaptive,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            None,
+            50.0,
+            100.0,
+            100,
+            Some(&memo),
+        );
+        // d_ST = √13 = 3.605551.
+        // (2,0), (1,1): d_jT = √5 = 2.236068, δ2 = 0.606531 · 1.369483/3.605551 = 0.230376,
+        //   δ1 = 0.769624; E: 0.769624·1 + 0.230376·2.236068 + 0 = 1.284761;
+        //   N: 1.284761 + π/2 = 2.855557.
+        // (2,1): d_jT = d_ij = √2, so δ1 + δ2 = 1 leaves √2 + π/4 = 2.199612.
+        close(
+            tr.ln_eta_of(0, SECOND[0], 0),
+            -1.284_760_782_932_939_3f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(1, SECOND[1], 3),
+            -2.199_611_725_770_543f64.ln(),
+        );
+        close(
+            tr.ln_eta_of(2, SECOND[2], 4),
+            -2.855_557_109_727_836f64.ln(),
+        );
+        // β = 2: weights 0.605837, 0.206685, 0.122636; sum 0.935157: cumulative 0.647845,
+        // 0.868860.
+        check_second_moves(
+            &tr,
+            [0.647_844_629_199_279_1, 0.868_860_445_205_246_9],
+            None,
+        );
+    }
+
+    /// Eq. 8 with β = 2: with probability 1 − ε0 the argmax of τ^α η^β (here E, weight
+    /// 0.381966 of Eq. 12 above), else the roulette of Eq. 2; ε0 = 0.3 so both occur.
+    #[test]
+    fn the_epsilon_greedy_rule_with_beta_2_by_value() {
+        let topo = turn_map();
+        let field = PheromoneField::new(&topo, 1.0, false);
+        let memo = EtaMemo::new(topo.cells);
+        let eta = EtaModel::MultiObjective {
+            turn: TurnAngle::HeadingChange,
+            delta: DeltaRule::Fixed,
+            delta1: 0.5,
+            delta2: 0.5,
+            angle_weight: 1.0,
+        };
+        let tr = Transition::new(
+            &topo,
+            &field,
+            1.0,
+            2.0,
+            eta,
+            Some(0.3),
+            1.0,
+            10.0,
+            100,
+            Some(&memo),
+        );
+        check_second_moves(
+            &tr,
+            [0.555_997_668_680_280_4, 0.856_851_951_812_647_7],
+            Some(0.3),
+        );
+        // The greedy branch is taken about 70 % of the time: E in about 0.7 + 0.3 · 0.556.
+        let mut scratch = AntScratch::new(topo.cells);
+        let east = (0..400)
+            .filter(|&seed| {
+                tr.walk(&mut ChaCha8Rng::seed_from_u64(seed), &mut scratch)
+                    .dirs[1]
+                    == 0
+            })
+            .count();
+        // 400 · 0.8668 = 346.7, σ = √(400 · 0.8668 · 0.1332) = 6.8.
+        assert!((320..=372).contains(&east), "{east}");
     }
 }

@@ -176,6 +176,8 @@ pub(crate) fn run(
     };
 
     let mut best: Option<Best> = None;
+    // The walks of the current iteration, one per ant; their buffers are reused.
+    let mut walks_buffer: Vec<AntWalk> = Vec::with_capacity(m);
     let mut iterations = Vec::with_capacity(big_k);
     let mut iteration_keys = Vec::with_capacity(big_k);
     let mut best_keys = Vec::with_capacity(big_k);
@@ -214,7 +216,7 @@ pub(crate) fn run(
         {
             m.clear();
         }
-        let walks: Vec<AntWalk> = {
+        {
             let mut transition = Transition::new(
                 &topo,
                 &field,
@@ -232,21 +234,22 @@ pub(crate) fn run(
             transition.candidates = candidate_order
                 .as_deref()
                 .map(|order| (order, vc.candidate_limit));
-            (0..m)
-                .into_par_iter()
-                .map(|ant| {
+            walks_buffer.resize_with(m, AntWalk::default);
+            walks_buffer
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(ant, walk)| {
                     let mut rng = ChaCha8Rng::from_seed(key);
                     rng.set_stream(stream_id(k, ant));
                     let taken = pool.lock().ok().and_then(|mut p| p.pop());
                     let mut scratch = taken.unwrap_or_else(|| AntScratch::new(topo.cells));
-                    let walk = transition.walk(&mut rng, &mut scratch);
+                    transition.walk_into(&mut rng, &mut scratch, walk);
                     if let Ok(mut p) = pool.lock() {
                         p.push(scratch);
                     }
-                    walk
-                })
-                .collect()
-        };
+                });
+        }
+        let walks = &walks_buffer;
 
         // Sequential reduction in ant order.
         let mut lengths = Vec::with_capacity(m);
@@ -356,7 +359,7 @@ pub(crate) fn run(
         match config.deposit {
             DepositRule::All | DepositRule::Elitist => {
                 let mut successful = deposit_keys.iter();
-                for w in &walks {
+                for w in walks {
                     if w.succeeded()
                         && let Some(&key) = successful.next()
                     {
@@ -417,7 +420,7 @@ pub(crate) fn run(
             }
         }
         if vc.best_worst {
-            best_worst_deposit(&mut field, &walks, &keys, q);
+            best_worst_deposit(&mut field, walks, &keys, q);
         }
         if let Some(child) = &offspring {
             deposit_path(
