@@ -172,7 +172,9 @@ impl Default for VariantConfig {
 }
 
 /// The largest ρ the `path-index` rule gives (**Guessed**: `κ L_SG / J_best` exceeds 1 when
-/// J, which weighs L by K_L = 0.7, is below κ L_SG; Eq. 4 needs ρ < 1).
+/// J, which weighs L by K_L = 0.7, is below κ L_SG; Eq. 4 needs ρ < 1). On the 20×20
+/// corner-to-corner queries of `worlds/` J is about 0.75-0.8 L, so `κ L_SG / J` is near 1 and ρ
+/// is at or near this cap: the field keeps about a tenth of its pheromone each iteration.
 pub const RHO_PATH_INDEX_MAX: f64 = 0.9;
 
 impl VariantConfig {
