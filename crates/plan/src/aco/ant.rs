@@ -50,6 +50,16 @@ pub(crate) enum EtaModel {
         /// Coefficient of θ.
         angle_weight: f64,
     },
+    /// MAACO's heuristic (Wu et al. 2023): `1 / (g d_Sj + h d_jT + a c_j)`, see
+    /// [`super::variants::maaco_ln_eta`].
+    Maaco {
+        /// w_hmax of h.
+        w_hmax: f64,
+        /// w_hmin of h.
+        w_hmin: f64,
+        /// a, the weight of the turning cost.
+        turn_weight: f64,
+    },
 }
 
 impl EtaModel {
@@ -72,7 +82,7 @@ impl EtaModel {
         matches!(
             self,
             EtaModel::MultiObjective { delta, .. } if *delta != DeltaRule::Fixed
-        )
+        ) || matches!(self, EtaModel::Maaco { .. })
     }
 
     /// The model for a base heuristic.
@@ -96,7 +106,8 @@ impl EtaModel {
             EtaModel::MultiObjective {
                 turn: TurnAngle::HeadingChange,
                 ..
-            } => (dir & 1) + 2 * previous.map_or(0, |p| turn_class(p, dir)),
+            }
+            | EtaModel::Maaco { .. } => (dir & 1) + 2 * previous.map_or(0, |p| turn_class(p, dir)),
         }
     }
 }
@@ -123,6 +134,13 @@ pub(crate) struct Transition<'a> {
     pub max_steps: u64,
     /// What the ant does at a dead end.
     pub dead_end: DeadEnd,
+    /// The iteration k (MAACO's heuristic reads it).
+    iteration: f64,
+    /// An extra score per directed edge added to `α ln τ + β ln η` (IAACO's `λ ln μ + ln ξ`).
+    pub guide: Option<&'a [f64]>,
+    /// MAACO's candidate set: per cell the directions by angle to the goal, and how many of
+    /// the allowed moves to keep.
+    pub candidates: Option<(&'a [[u8; 8]], usize)>,
 }
 
 /// The result of one walk.
@@ -261,6 +279,9 @@ impl<'a> Transition<'a> {
             variants: eta.variant_table(),
             max_steps,
             dead_end: DeadEnd::Backtrack,
+            iteration: k,
+            guide: None,
+            candidates: None,
         }
     }
 
@@ -309,6 +330,28 @@ impl<'a> Transition<'a> {
                     TurnAngle::HeadingChange => class as f64 * std::f64::consts::FRAC_PI_4,
                 };
                 -(d1 * step + d2 * d_jt + angle_weight * theta).ln()
+            }
+            EtaModel::Maaco {
+                w_hmax,
+                w_hmin,
+                turn_weight,
+            } => {
+                let (s, c) = (self.topo.coord(self.topo.start), self.topo.coord(j as u32));
+                let d_sj = (c.x as f64 - s.x as f64).hypot(c.y as f64 - s.y as f64);
+                let h = super::schedule::maaco_goal_weight(
+                    self.iteration,
+                    d_jt,
+                    self.topo.d_st,
+                    w_hmax,
+                    w_hmin,
+                );
+                super::variants::maaco_ln_eta(
+                    h,
+                    d_sj,
+                    d_jt,
+                    turn_weight,
+                    class as f64 * std::f64::consts::FRAC_PI_4,
+                )
             }
         }
     }
@@ -410,6 +453,11 @@ impl<'a> Transition<'a> {
             for (d, &j) in nbr.iter().enumerate() {
                 bits |= u32::from(mark[j as usize & mask] != token) << d;
             }
+            if let Some((order, limit)) = self.candidates {
+                bits = u32::from(super::variants::limit_candidates(
+                    bits as u8, &order[ci], limit,
+                ));
+            }
             let mut n = 0usize;
             let mut best = 0usize;
             // In the order of `MOVES`.
@@ -419,6 +467,12 @@ impl<'a> Transition<'a> {
                 let ln_eta = self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
                 // α ln τ + β ln η, in this order (every pinned outcome depends on it).
                 let score = self.alpha * ln_tau[d] + self.beta * ln_eta;
+                // IAACO's λ ln μ + ln ξ (variants only; added after, so the sum above is
+                // unchanged for every other preset).
+                let score = match self.guide {
+                    Some(g) => score + g[ci * 8 + d],
+                    None => score,
+                };
                 cand_dir[n & 7] = d as u8;
                 cand_s[n & 7] = score;
                 // Ties go to the first candidate (the order of `MOVES`).
