@@ -17,6 +17,14 @@
 //! per (cell, variant) on small maps (per iteration when it depends on k), computed at each step
 //! on large ones.
 //!
+//! **Cost of a step.** A step allocates nothing (the path buffers live in the ant's scratch and
+//! in the engine's per-ant walks). The tabu test of the eight neighbours is branch-free (a
+//! power-of-two mark array indexed through a mask, the sentinel cell for moves that are not
+//! allowed). The ε draw comes before any score, so a greedy step only tracks the argmax; the
+//! roulette skips the `exp` of the best candidate (`exp(0) = 1`) and needs none with one
+//! candidate. Scores are summed in the same order as always, so every preset's outcome is bit
+//! for bit what it was (the golden files of `tests/aco_regression.rs`).
+//!
 //! **Randomness.** Each ant draws from its own stream (see `engine`), one 32-bit word for ε and
 //! one for the roulette, so its walk does not depend on other ants or on threads.
 
@@ -390,6 +398,29 @@ impl<'a> Transition<'a> {
         }
     }
 
+    /// The score of the move in `dir` out of `ci` (`ln_tau`, `nbr`: the cell's eight edges and
+    /// neighbours; `row`: the heuristic variants after the previous move).
+    #[inline(always)]
+    fn score(
+        &self,
+        ci: usize,
+        dir: usize,
+        ln_tau: &[f64; 8],
+        nbr: &[u32; 8],
+        row: &[u8; 8],
+    ) -> f64 {
+        let d = dir & 7;
+        // α ln τ + β ln η, in this order (every pinned outcome depends on it).
+        let score = self.alpha * ln_tau[d]
+            + self.beta * self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
+        // IAACO's λ ln μ + ln ξ (variants only; added after, so the sum above is unchanged for
+        // every other preset).
+        match self.guide {
+            Some(g) => score + g[ci * 8 + d],
+            None => score,
+        }
+    }
+
     /// One ant's walk from S (see the module docs).
     #[cfg(test)]
     pub fn walk(&self, rng: &mut ChaCha8Rng, s: &mut AntScratch) -> AntWalk {
@@ -474,17 +505,7 @@ impl<'a> Transition<'a> {
                     None => return failed(out, steps),
                 }
             }
-            let score = |d: usize| {
-                // α ln τ + β ln η, in this order (every pinned outcome depends on it).
-                let score = self.alpha * ln_tau[d]
-                    + self.beta * self.ln_eta_of(d, nbr[d] as usize, row[d] as usize);
-                // IAACO's λ ln μ + ln ξ (variants only; added after, so the sum above is
-                // unchanged for every other preset).
-                match self.guide {
-                    Some(g) => score + g[ci * 8 + d],
-                    None => score,
-                }
-            };
+            let score = |d: usize| self.score(ci, d, ln_tau, nbr, row);
             // The ε draw comes first (no draw is taken before it in a step), so the greedy
             // branch only needs the argmax.
             let greedy = match self.epsilon0_u32 {
