@@ -20,6 +20,29 @@ pub fn planner_names() -> Vec<&'static str> {
         .collect()
 }
 
+/// The parameter names `planner` accepts in overrides: for a colony preset the keys of
+/// [`crate::aco::AcoConfig::set`], for the exact searches none. An unknown planner is
+/// `InvalidParameter { name: "planner", .. }` listing the known names.
+pub fn parameter_names(planner: &str) -> Result<&'static [&'static str], PlanError> {
+    if SEARCH_NAMES.contains(&planner) {
+        Ok(&[])
+    } else if crate::aco::PRESET_NAMES.contains(&planner) {
+        Ok(crate::aco::AcoConfig::PARAMETER_NAMES)
+    } else {
+        Err(unknown_planner(planner))
+    }
+}
+
+fn unknown_planner(name: &str) -> PlanError {
+    PlanError::InvalidParameter {
+        name: "planner",
+        reason: format!(
+            "unknown planner `{name}` (known: {})",
+            planner_names().join(", ")
+        ),
+    }
+}
+
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
 ///
 /// An unknown name is `InvalidParameter { name: "planner", .. }` listing the known names. The
@@ -40,13 +63,7 @@ pub fn make_planner(
         preset if crate::aco::PRESET_NAMES.contains(&preset) => {
             Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
-        other => Err(PlanError::InvalidParameter {
-            name: "planner",
-            reason: format!(
-                "unknown planner `{other}` (known: {})",
-                planner_names().join(", ")
-            ),
-        }),
+        other => Err(unknown_planner(other)),
     }
 }
 
@@ -96,6 +113,34 @@ mod tests {
             let planner = make_planner_for(name, &[], &objective).unwrap();
             assert_eq!(planner.name(), name);
         }
+    }
+
+    #[test]
+    fn every_listed_parameter_is_accepted() {
+        // An unknown key fails as `parameter`; a known key given a bad value fails naming the
+        // key itself, so `?` tells the two apart without a valid value per key.
+        for name in planner_names() {
+            let keys = parameter_names(name).unwrap();
+            for key in keys {
+                let mut config = crate::aco::AcoConfig::ieaco();
+                match config.set(key, "?") {
+                    Err(PlanError::InvalidParameter { name: param, .. }) => {
+                        assert_eq!(param, *key, "{name}: listed key `{key}` is not accepted")
+                    }
+                    other => panic!("{name}: `{key}=?` gave {other:?}"),
+                }
+            }
+            let mut config = crate::aco::AcoConfig::ieaco();
+            let Err(PlanError::InvalidParameter { name: param, .. }) = config.set("no-such", "1")
+            else {
+                panic!("an unlisted key must be rejected");
+            };
+            assert_eq!(param, "parameter");
+        }
+        assert!(parameter_names("ieaco").unwrap().contains(&"ants"));
+        assert!(parameter_names("astar").unwrap().is_empty());
+        assert!(parameter_names("dijkstra").unwrap().is_empty());
+        assert!(parameter_names("a-star").is_err());
     }
 
     #[test]
