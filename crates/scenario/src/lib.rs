@@ -10,6 +10,7 @@
 //!   in use rather than typed constants.
 //! - [`PairsFile`] reads the start/goal pairs files of `scenarios/pairs/`.
 //! - [`RecordingObserver`] records a run to MCAP and/or Rerun through `antnav-record`.
+//! - [`plots`] draws maps with paths, inflated cells, legend and scale bar, and curves (SVG).
 //! - [`suite`] runs scenario suites (`scenarios/*.toml`) into results, reports and plots.
 //!
 //! This crate ties the others together and reads the wall clock only to report compute times
@@ -20,6 +21,7 @@ pub mod calibrate;
 pub mod energy;
 mod error;
 pub mod pairs;
+pub mod plots;
 pub mod record;
 mod result;
 pub mod run;

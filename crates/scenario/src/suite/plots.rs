@@ -1,4 +1,4 @@
-//! SVG plots of a suite's results (plotters, SVG backend): each plan scenario's map with every
+//! SVG plots of a suite's results (drawn by [`crate::plots`]): each plan scenario's map with every
 //! planner's best path (like the paper's Figs 16, 18, 20, 22, 24) and its convergence curves
 //! (Figs 17, 19, 21, 23); each drive scenario's planned and executed trajectories over the map,
 //! and speed and power over time for one run.
@@ -8,23 +8,15 @@
 
 use std::path::{Path, PathBuf};
 
-use antnav_grid::{CellState, GridCoord, OccupancyGrid};
-use plotters::prelude::*;
+use antnav_grid::OccupancyGrid;
+
+use crate::plots::{self, Curve, Xy};
 
 use super::SuiteError;
 use super::results::{ResultsSet, Row, ScenarioMeta};
 
-/// A point of a plot, in its axes' units.
-type Xy = (f64, f64);
-
 /// A polyline over a map: legend label (empty: none), colour index, points (m), width (px).
 type MapLine = (String, usize, Vec<Xy>, u32);
-
-/// A curve: legend label, colour index, points.
-type Curve = (String, usize, Vec<Xy>);
-
-/// Plot size, px.
-const SIZE_PX: (u32, u32) = (900, 760);
 
 /// The best path of each planner of `meta` over `rows`: the shortest, and among equally short
 /// the one with fewest turns (the paper's "optimal path"); planners without a path are left
@@ -80,62 +72,14 @@ pub fn convergence_means(meta: &ScenarioMeta, rows: &[&Row]) -> Vec<(String, Vec
     out
 }
 
-/// Occupied (and unknown) cells as rectangles: runs of cells along each row, world m.
-fn obstacle_rects(grid: &OccupancyGrid) -> Vec<[(f64, f64); 2]> {
-    let h = grid.resolution_m();
-    let mut rects = Vec::new();
-    for y in 0..grid.height() {
-        let mut x = 0;
-        while x < grid.width() {
-            if grid.get(GridCoord::new(x, y)) == CellState::Free {
-                x += 1;
-                continue;
-            }
-            let x0 = x;
-            while x < grid.width() && grid.get(GridCoord::new(x, y)) != CellState::Free {
-                x += 1;
-            }
-            let [cx0, cy] = grid.world_from_cell(GridCoord::new(x0, y));
-            let [cx1, _] = grid.world_from_cell(GridCoord::new(x - 1, y));
-            rects.push([(cx0 - h / 2.0, cy - h / 2.0), (cx1 + h / 2.0, cy + h / 2.0)]);
-        }
-    }
-    rects
-}
-
-fn grid_extent(grid: &OccupancyGrid) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
-    let h = grid.resolution_m();
-    let [x0, y0] = grid.world_from_cell(GridCoord::new(0, 0));
-    let [x1, y1] = grid.world_from_cell(GridCoord::new(grid.width() - 1, grid.height() - 1));
-    (
-        (x0 - h / 2.0)..(x1 + h / 2.0),
-        (y0 - h / 2.0)..(y1 + h / 2.0),
-    )
-}
-
-fn plot_err(path: &Path) -> impl Fn(String) -> SuiteError + '_ {
-    move |message| SuiteError::Plot {
-        path: path.to_path_buf(),
-        message,
+fn plot_err(e: crate::plots::PlotError) -> SuiteError {
+    SuiteError::Plot {
+        path: e.path,
+        message: e.message,
     }
 }
 
-fn colour(i: usize) -> RGBColor {
-    const C: [RGBColor; 8] = [
-        RGBColor(230, 25, 75),
-        RGBColor(60, 120, 216),
-        RGBColor(60, 180, 75),
-        RGBColor(245, 130, 48),
-        RGBColor(145, 30, 180),
-        RGBColor(0, 160, 160),
-        RGBColor(170, 110, 40),
-        RGBColor(128, 128, 0),
-    ];
-    C[i % C.len()]
-}
-
-/// Draws `grid` and the polylines `lines` (label, colour index, points, width) with the
-/// start and goal markers into `path`.
+/// Draws `grid` and the polylines `lines` with the start and goal markers into `path`.
 fn map_plot(
     path: &Path,
     title: &str,
@@ -143,63 +87,26 @@ fn map_plot(
     lines: &[MapLine],
     endpoints: &[(Xy, Xy)],
 ) -> Result<(), SuiteError> {
-    let e = plot_err(path);
-    let (xr, yr) = grid_extent(grid);
-    let aspect = (yr.end - yr.start) / (xr.end - xr.start);
-    let w = SIZE_PX.0;
-    let hgt = ((w as f64 - 90.0) * aspect + 110.0).clamp(300.0, 1400.0) as u32;
-    let root = SVGBackend::new(path, (w, hgt)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(format!("{x:?}")))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(xr, yr)
-        .map_err(|x| e(format!("{x:?}")))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .draw()
-        .map_err(|x| e(format!("{x:?}")))?;
-    chart
-        .draw_series(
-            obstacle_rects(grid)
-                .into_iter()
-                .map(|r| Rectangle::new(r, RGBColor(60, 60, 60).filled())),
-        )
-        .map_err(|x| e(format!("{x:?}")))?;
-    for (label, c, pts, width) in lines {
-        let col = colour(*c);
-        let wdt = *width;
-        let drawn = chart
-            .draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(wdt)))
-            .map_err(|x| e(format!("{x:?}")))?;
-        if !label.is_empty() {
-            drawn.label(label.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(wdt))
-            });
-        }
-    }
-    for (s, g) in endpoints {
-        chart
-            .draw_series([
-                Circle::new(*s, 6, GREEN.filled()),
-                Circle::new(*g, 6, RED.filled()),
-            ])
-            .map_err(|x| e(format!("{x:?}")))?;
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(format!("{x:?}")))?;
-    root.present().map_err(|x| e(format!("{x:?}")))?;
-    Ok(())
+    let lines: Vec<plots::MapLine> = lines
+        .iter()
+        .map(|(label, colour, points_m, width_px)| plots::MapLine {
+            label: label.clone(),
+            colour: *colour,
+            points_m: points_m.clone(),
+            width_px: *width_px,
+        })
+        .collect();
+    plots::map_plot(
+        path,
+        &plots::MapPlot {
+            title,
+            grid,
+            inflated: None,
+            lines: &lines,
+            endpoints,
+        },
+    )
+    .map_err(plot_err)
 }
 
 fn curves_plot(
@@ -209,58 +116,7 @@ fn curves_plot(
     y_desc: &str,
     series: &[Curve],
 ) -> Result<(), SuiteError> {
-    let e = plot_err(path);
-    let all = series.iter().flat_map(|s| s.2.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for &(x, y) in all {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if !x0.is_finite() {
-        return Err(e("nothing to draw".into()));
-    }
-    let pad = ((y1 - y0) * 0.05).max(1e-3);
-    let (y0, y1) = (y0 - pad, y1 + pad);
-    let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
-    let root = SVGBackend::new(path, (SIZE_PX.0, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(format!("{x:?}")))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|x| e(format!("{x:?}")))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .draw()
-        .map_err(|x| e(format!("{x:?}")))?;
-    for (label, c, pts) in series {
-        let col = colour(*c);
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))
-            .map_err(|x| e(format!("{x:?}")))?
-            .label(label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(format!("{x:?}")))?;
-    root.present().map_err(|x| e(format!("{x:?}")))?;
-    Ok(())
+    plots::curves_plot(path, title, x_desc, y_desc, series).map_err(plot_err)
 }
 
 /// The row whose speed and power a drive scenario plots: the first run marked for recording
