@@ -11,7 +11,10 @@ mod drive;
 mod maps;
 
 mod movingai;
+mod overrides;
+mod pictures;
 mod plan;
+mod progress;
 mod record;
 mod robot;
 mod run;

@@ -6,11 +6,59 @@ use antnav_grid::OccupancyGrid;
 use antnav_grid::io::{matrix, movingai, ros};
 use anyhow::Result;
 
+/// What kind of map a file is, by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapKind {
+    /// The 0/1 matrix text of the ACO literature: unit cells, 1 m each.
+    Matrix,
+    /// A MovingAI `.map`: unit cells, 1 m each.
+    MovingAi,
+    /// A ROS map_server `.yaml` with its image: metric.
+    RosMap,
+    /// An antnav world file `.toml`: metric.
+    World,
+}
+
+impl MapKind {
+    /// The kind of `path`, by its extension.
+    pub fn of(path: &Path) -> Self {
+        match extension(path).as_str() {
+            "map" => Self::MovingAi,
+            "yaml" | "yml" => Self::RosMap,
+            "toml" => Self::World,
+            _ => Self::Matrix,
+        }
+    }
+
+    /// Whether cells have a real size in metres (a robot's radius means something on them).
+    pub fn is_metric(self) -> bool {
+        matches!(self, Self::RosMap | Self::World)
+    }
+
+    /// The name reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Matrix => "0/1 matrix",
+            Self::MovingAi => "MovingAI map",
+            Self::RosMap => "ROS map_server map",
+            Self::World => "antnav world",
+        }
+    }
+}
+
 /// Reads `path` by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml` an
 /// antnav world file (rasterised at its resolution, not inflated), anything else (`.txt`, `.m`,
 /// ...) the 0/1 matrix text of the ACO literature. Reader errors already name the file and line.
+/// An image (`.pgm`, `.png`) is refused with a pointer to the map_server YAML that describes it.
 pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
     let ext = extension(path);
+    if matches!(ext.as_str(), "pgm" | "png" | "bmp" | "jpg" | "jpeg") {
+        anyhow::bail!(
+            "{}: an image alone is not a map (its resolution and origin are in the ROS \
+             map_server YAML that names it); pass that .yaml",
+            path.display()
+        );
+    }
     Ok(match ext.as_str() {
         "map" => movingai::read_map(path)?,
         "yaml" | "yml" => ros::read_map_yaml(path)?,

@@ -1,17 +1,27 @@
 //! `antnav plan`: plan on a map with one or more planners, once or over several seeded runs.
 //!
-//! One planner and one run prints the path, its metrics and compute time (text draws the map);
+//! One planner and one run prints the path, its metrics and compute time (text draws small maps);
 //! several planners or runs print one table with the paper's columns (Tables 4, 6, 7, 9, 11).
-//! `--format json` is the stable machine interface: for one planner and one run, an object with
-//! `planner`, `length`, `turns`, `path`, `metrics`, `compute_time_s` and more; otherwise
-//! `{"map", "diagonal", "optimum", "summaries": [...], "runs": [...]}` with one such object per run.
+//! `--svg FILE` draws the map, the inflated cells and every planner's best path.
+//!
+//! `--format json` is the stable machine interface, always `{"query", "runs", "summaries"}`:
+//! `query` holds the map, its size, resolution and origin, the diagonal rule, the inflation, the
+//! start and goal in every frame, the optimum and the units; `runs` one object per run (planner,
+//! seed for seeded planners, length, turns, the path as world points in m and as grid cells,
+//! metrics, compute time or the error); `summaries` one [`RunSummary`] per planner.
+//!
+//! Positions: world points are in metres in the map's frame; grid cells are `(x, y)`, column from
+//! the left and row from the bottom (`x = floor((X − origin_x) / resolution)`); Eq. 1 cell numbers
+//! count from 1 at the top-left, row by row; MovingAI `(x, y)` count rows from the top.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use antnav_grid::distance::distance_transform;
-use antnav_grid::numbering::{coord_from_paper_number, paper_number_from_coord};
+use antnav_grid::distance::{DistanceField, distance_transform};
+use antnav_grid::numbering::{
+    coord_from_paper_number, coord_from_top_left, paper_number_from_coord, top_left_from_coord,
+};
 use antnav_grid::{CellState, DiagonalRule, GridCoord, OccupancyGrid, inflate};
 use antnav_plan::metrics::{MetricsConfig, PathMetrics, SafetyParams};
 use antnav_plan::summary::RunSummary;
@@ -20,7 +30,7 @@ use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 
 use crate::args::parse_numbers;
-use crate::maps::load_grid;
+use crate::maps::{MapKind, load_grid};
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -34,59 +44,74 @@ pub enum Format {
 /// Flags of `antnav plan`.
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// Map file: `.map` (MovingAI), `.yaml` (ROS map_server), otherwise 0/1 matrix text.
+    /// Map file: `.map` (MovingAI), `.yaml`/`.yml` (ROS map_server), `.toml` (antnav world,
+    /// rasterised at its resolution), otherwise 0/1 matrix text (unit cells of 1 m).
     #[arg(long)]
     map: PathBuf,
-    /// Start as a world point `X,Y` in m (on unit grids the paper's coordinates: 0.5,19.5 is cell 1).
+    /// Start as a world point `X,Y` in m (on unit grids the paper's coordinates: 0.5,19.5 is the
+    /// centre of cell 1 of a 20x20 map).
     #[arg(
         long,
         value_name = "X,Y",
         allow_hyphen_values = true,
-        required_unless_present = "start_cell",
-        conflicts_with = "start_cell"
+        required_unless_present_any = ["start_cell", "start_movingai"],
+        conflicts_with_all = ["start_cell", "start_movingai"]
     )]
     start: Option<String>,
     /// Start as a cell number of the paper's Eq. 1 (1 = top-left, row by row).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "start_movingai")]
     start_cell: Option<u64>,
+    /// Start as MovingAI `X,Y` of a `.scen` line: column from the left, row from the top.
+    #[arg(long, value_name = "X,Y")]
+    start_movingai: Option<String>,
     /// Goal as a world point `X,Y` in m.
     #[arg(
         long,
         value_name = "X,Y",
         allow_hyphen_values = true,
-        required_unless_present = "goal_cell",
-        conflicts_with = "goal_cell"
+        required_unless_present_any = ["goal_cell", "goal_movingai"],
+        conflicts_with_all = ["goal_cell", "goal_movingai"]
     )]
     goal: Option<String>,
     /// Goal as a cell number of the paper's Eq. 1.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "goal_movingai")]
     goal_cell: Option<u64>,
+    /// Goal as MovingAI `X,Y`: column from the left, row from the top.
+    #[arg(long, value_name = "X,Y")]
+    goal_movingai: Option<String>,
     /// Planners, comma-separated (see `antnav planners`).
     #[arg(long, value_delimiter = ',', default_value = "astar")]
     planner: Vec<String>,
     /// Diagonal rule: no-corner-cutting or corner-cutting.
     #[arg(long, default_value = "no-corner-cutting")]
     diagonal: DiagonalRule,
-    /// Seed of run 1; run r uses seed + r − 1.
+    /// Seed of run 1 of a seeded planner; run r uses seed + r − 1.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Runs per planner.
     #[arg(long, default_value_t = 1)]
     runs: usize,
-    /// Parameter override `KEY=VALUE` for every planner, or `PLANNER:KEY=VALUE` for one.
+    /// Parameter `KEY=VALUE` for every listed planner that has KEY (the others are named as
+    /// skipped), or `PLANNER:KEY=VALUE` for one listed planner.
     #[arg(long = "set", value_name = "[PLANNER:]KEY=VALUE")]
     set: Vec<String>,
-    /// Inflate obstacles by this radius (m) before planning.
-    #[arg(long, default_value_t = 0.0)]
-    inflate_m: f64,
-    /// Robot URDF whose energy constants (calibrated on the simulated robot) score E and R
-    /// (Eq. 24–31) and `ieaco-r`'s ranking. Default: the TurtleBot3 Burger, built in.
+    /// Inflate obstacles by this radius, m, before planning. Default on metric maps (`.toml`,
+    /// `.yaml`): the robot's circumscribed radius plus half a cell diagonal, as `antnav run`;
+    /// on unit grids (`.txt`, `.map`): none.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    inflate_m: Option<f64>,
+    /// Robot URDF (motors from `<stem>.motors.toml` beside it): its radius sets the default
+    /// inflation on metric maps, its energy constants (calibrated on the simulated robot) score
+    /// E and R (Eq. 24–31) and `ieaco-r`'s ranking. Default: the TurtleBot3 Burger, built in.
     #[arg(long)]
     robot: Option<PathBuf>,
-    /// Safety radius R_s of Eq. 20–23, m. Default: 0.5 (Table 5), or the inflation radius plus
-    /// one cell when inflating.
+    /// Safety radius R_s of Eq. 20–23, m. Default: 0.5 (Table 5) on unit grids, the robot's
+    /// circumscribed radius plus one cell on metric maps.
     #[arg(long)]
     safety_radius_m: Option<f64>,
+    /// Draw the map, the inflated cells and each planner's best path to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
@@ -112,47 +137,140 @@ impl antnav_plan::PlanObserver for RecordPlan<'_> {
     }
 }
 
-/// Resolves `--start`/`--start-cell` (or the goal pair) into a cell.
-fn resolve_cell(
+/// How the user gave a position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Given {
+    /// A world point, m.
+    World([f64; 2]),
+    /// A cell number of Eq. 1.
+    Cell(u64),
+    /// MovingAI `(x, y)`: column, row from the top.
+    MovingAi([usize; 2]),
+}
+
+/// A start or goal: what the user typed and the cell it names.
+#[derive(Debug, Clone)]
+pub struct Endpoint {
+    /// `start` or `goal`.
+    which: &'static str,
+    /// The flag and value as typed, e.g. `--start 0.05,0.05`.
+    typed: String,
+    given: Given,
+    /// The cell it falls in.
+    pub cell: GridCoord,
+}
+
+/// Resolves `--start`/`--start-cell`/`--start-movingai` (or the goal's) into a cell.
+fn resolve(
     grid: &OccupancyGrid,
-    flag: &str,
+    which: &'static str,
     point: Option<&str>,
     cell: Option<u64>,
-) -> Result<GridCoord> {
-    match (point, cell) {
-        (_, Some(n)) => coord_from_paper_number(grid.width(), grid.height(), n)
-            .with_context(|| format!("--{flag}-cell {n}")),
-        (Some(p), None) => {
-            let [x, y] = parse_numbers::<2>(flag, p, "X,Y in m")?;
-            grid.cell_from_world(x, y).with_context(|| {
-                format!(
-                    "--{flag} {x},{y} is outside the map ({}x{} cells of {} m)",
-                    grid.width(),
-                    grid.height(),
-                    grid.resolution_m()
-                )
+    movingai: Option<&str>,
+) -> Result<Endpoint> {
+    let (w, h) = (grid.width(), grid.height());
+    let size = || {
+        format!(
+            "{w}x{h} cells of {} m, grid x 0..{}, y 0..{}",
+            grid.resolution_m(),
+            w.saturating_sub(1),
+            h.saturating_sub(1)
+        )
+    };
+    match (point, cell, movingai) {
+        (_, Some(n), _) => {
+            let c = coord_from_paper_number(w, h, n).with_context(|| {
+                format!("--{which}-cell {n}: Eq. 1 numbers run from 1 to {}", w * h)
+            })?;
+            Ok(Endpoint {
+                which,
+                typed: format!("--{which}-cell {n}"),
+                given: Given::Cell(n),
+                cell: c,
             })
         }
-        (None, None) => bail!("one of --{flag} and --{flag}-cell is required"),
+        (_, None, Some(text)) => {
+            let [x, y] = parse_numbers::<2>(&format!("{which}-movingai"), text, "X,Y of MovingAI")?;
+            let whole = |v: f64| (v >= 0.0 && v.fract() == 0.0).then_some(v as usize);
+            let (Some(xi), Some(yi)) = (whole(x), whole(y)) else {
+                bail!("--{which}-movingai {text}: MovingAI x and y are whole cell indices");
+            };
+            let c = coord_from_top_left(w, h, yi, xi).with_context(|| {
+                format!("--{which}-movingai {text} is outside the map ({})", size())
+            })?;
+            Ok(Endpoint {
+                which,
+                typed: format!("--{which}-movingai {text}"),
+                given: Given::MovingAi([xi, yi]),
+                cell: c,
+            })
+        }
+        (Some(p), None, None) => {
+            let [x, y] = parse_numbers::<2>(which, p, "X,Y in m")?;
+            let c = grid.cell_from_world(x, y).with_context(|| {
+                let [x0, y0] = grid.world_from_cell(GridCoord::new(0, 0));
+                let r = grid.resolution_m() / 2.0;
+                let [x1, y1] = grid.world_from_cell(GridCoord::new(w - 1, h - 1));
+                format!(
+                    "--{which} {x},{y} m is outside the map ({}; x {:.3}..{:.3} m, y {:.3}..{:.3} m)",
+                    size(),
+                    x0 - r,
+                    x1 + r,
+                    y0 - r,
+                    y1 + r
+                )
+            })?;
+            Ok(Endpoint {
+                which,
+                typed: format!("--{which} {p}"),
+                given: Given::World([x, y]),
+                cell: c,
+            })
+        }
+        (None, None, None) => {
+            bail!("one of --{which}, --{which}-cell and --{which}-movingai is required")
+        }
     }
 }
 
-/// Splits `--set` values into per-planner override lists.
-fn overrides_for(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    for item in set {
-        let (target, kv) = match item.split_once(':') {
-            Some((p, kv)) if !p.contains('=') => (Some(p), kv),
-            _ => (None, item.as_str()),
-        };
-        let Some((k, v)) = kv.split_once('=') else {
-            bail!("--set `{item}`: expected [PLANNER:]KEY=VALUE");
-        };
-        if target.is_none_or(|t| t == planner) {
-            out.push((k.trim().to_string(), v.trim().to_string()));
-        }
+/// `grid (x, y) = (X, Y) m` of a cell: its grid coordinate and its centre.
+fn grid_and_world(grid: &OccupancyGrid, c: GridCoord) -> String {
+    let [x, y] = grid.world_from_cell(c);
+    format!("grid ({}, {}) = ({x:.3}, {y:.3}) m", c.x, c.y)
+}
+
+/// An echoed position, labelled in every frame: what was typed, then the grid cell and its
+/// centre in world metres (`cell 400 (Eq. 1) = grid (19, 0) = (19.500, 0.500) m`).
+fn describe(grid: &OccupancyGrid, e: &Endpoint) -> String {
+    let at = grid_and_world(grid, e.cell);
+    match e.given {
+        Given::Cell(n) => format!("{} cell {n} (Eq. 1) = {at}", e.which),
+        Given::MovingAi([x, y]) => format!("{} MovingAI ({x}, {y}) = {at}", e.which),
+        Given::World([x, y]) => format!("{} ({x:.3}, {y:.3}) m, in cell {at} (centre)", e.which),
     }
-    Ok(out)
+}
+
+/// The JSON of a position: as typed, the grid cell, its Eq. 1 number, its MovingAI `(x, y)`
+/// and the cell centre in m.
+fn endpoint_json(grid: &OccupancyGrid, e: &Endpoint) -> Value {
+    let (w, h) = (grid.width(), grid.height());
+    let mut v = json!({
+        "given": e.typed,
+        "cell": [e.cell.x, e.cell.y],
+        "eq1_cell": paper_number_from_coord(w, h, e.cell).ok(),
+        "movingai_xy": top_left_from_coord(w, h, e.cell).ok().map(|(row, col)| [col, row]),
+        "world_m": grid.world_from_cell(e.cell),
+    });
+    if let Given::World(p) = e.given {
+        v["given_world_m"] = json!(p);
+    }
+    v
+}
+
+/// Splits `--set` values into per-planner override lists for one planner (`antnav run`).
+pub fn overrides_for_one(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
+    let split = crate::overrides::split(&[planner.to_string()], set)?;
+    Ok(split.per_planner.into_iter().next().unwrap_or_default())
 }
 
 /// Exit code for a planning error: 1 when no path could be found, 2 for bad input.
@@ -166,28 +284,151 @@ pub fn exit_code_for(e: &PlanError) -> ExitCode {
     }
 }
 
+/// Whether runs of `planner` depend on the seed: the exact searches (no parameters) do not.
+fn seeded(planner: &str) -> bool {
+    registry::parameter_names(planner).is_ok_and(|k| !k.is_empty())
+}
+
+/// The inflation used and why.
+struct Inflation {
+    radius_m: f64,
+    why: String,
+}
+
+/// Explains a planning error that inflation caused: an endpoint free on the map but covered by
+/// the inflated obstacles, or a query the uninflated map connects.
+fn blame_inflation(
+    map: &OccupancyGrid,
+    inflation: &Inflation,
+    endpoints: [&Endpoint; 2],
+    diagonal: DiagonalRule,
+    error: &PlanError,
+) -> Option<String> {
+    if inflation.radius_m <= 0.0 {
+        return None;
+    }
+    let r = format!("{:.3} m ({})", inflation.radius_m, inflation.why);
+    let advice = "move it, or give a smaller --inflate-m (below the robot's radius the path may touch obstacles)";
+    match error {
+        PlanError::StartOccupied { .. } | PlanError::GoalOccupied { .. } => {
+            let e = if matches!(error, PlanError::StartOccupied { .. }) {
+                endpoints[0]
+            } else {
+                endpoints[1]
+            };
+            map.is_free(e.cell).then(|| {
+                format!(
+                    "the {} {} is free on the map but closer than the inflation radius {r} to an obstacle; {advice}",
+                    e.which,
+                    grid_and_world(map, e.cell)
+                )
+            })
+        }
+        PlanError::NoPath { .. } => {
+            let raw =
+                PlanRequest::new(map, endpoints[0].cell, endpoints[1].cell).with_diagonal(diagonal);
+            validate_request(&raw).is_ok().then(|| {
+                format!(
+                    "the map without inflation connects start and goal, but obstacles inflated by {r} close every way (a passage narrower than the robot); give a smaller --inflate-m to see the tight path"
+                )
+            })
+        }
+        _ => None,
+    }
+}
+
+/// Minimum clearance of a path, m: the distance from its cell centres to the nearest obstacle
+/// cell centre of the map before inflation (infinite with no obstacle).
+fn min_clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
+    path.iter()
+        .map(|&c| distance.distance_m(c))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A planner's run, for output and pictures.
+struct RunRecord {
+    planner: String,
+    result: Result<PlanOutcome, PlanError>,
+    metrics: Option<PathMetrics>,
+    clearance_m: Option<f64>,
+    compute_time_s: f64,
+}
+
 /// Runs `antnav plan`.
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     if args.runs == 0 {
         bail!("--runs must be at least 1");
     }
-    if !(args.inflate_m.is_finite() && args.inflate_m >= 0.0) {
-        bail!(
-            "--inflate-m {} must be a finite non-negative radius",
-            args.inflate_m
+    if let Some(r) = args.inflate_m
+        && !(r.is_finite() && r >= 0.0)
+    {
+        bail!("--inflate-m {r}: the inflation radius must be a finite number of metres, 0 or more");
+    }
+    if let Some(r) = args.safety_radius_m
+        && !(r.is_finite() && r >= 0.0)
+    {
+        bail!("--safety-radius-m {r}: must be a finite number of metres, 0 or more");
+    }
+    let split = crate::overrides::split(&args.planner, &args.set)?;
+    let kind = MapKind::of(&args.map);
+    let map = load_grid(&args.map)?;
+    let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    let robot_radius_m = robot.footprint.circumscribed_radius_m;
+    let inflation = match args.inflate_m {
+        Some(r) => Inflation {
+            radius_m: r,
+            why: "--inflate-m".into(),
+        },
+        None if kind.is_metric() => Inflation {
+            radius_m: antnav_scenario::default_inflation_m(&robot, map.resolution_m()),
+            why: format!(
+                "{}'s circumscribed radius {robot_radius_m:.3} m + half a cell diagonal",
+                robot.name
+            ),
+        },
+        None => Inflation {
+            radius_m: 0.0,
+            why: "unit grid: not inflated".into(),
+        },
+    };
+    if kind.is_metric() && inflation.radius_m < robot_radius_m {
+        eprintln!(
+            "warning: {} is a metric map and obstacles are inflated by {:.3} m, less than {}'s radius {robot_radius_m:.3} m: the path may pass closer to obstacles than the robot fits (leave out --inflate-m to inflate by the robot)",
+            args.map.display(),
+            inflation.radius_m,
+            robot.name
         );
     }
-    let map = load_grid(&args.map)?;
-    let grid = if args.inflate_m > 0.0 {
-        inflate::inflate(&map, args.inflate_m)?
+    for note in &split.notes {
+        eprintln!("note: {note}");
+    }
+    let grid = if inflation.radius_m > 0.0 {
+        inflate::inflate(&map, inflation.radius_m)?
     } else {
         map.clone()
     };
-    let start = resolve_cell(&grid, "start", args.start.as_deref(), args.start_cell)?;
-    let goal = resolve_cell(&grid, "goal", args.goal.as_deref(), args.goal_cell)?;
-    let request = PlanRequest::new(&grid, start, goal).with_diagonal(args.diagonal);
+    let start = resolve(
+        &grid,
+        "start",
+        args.start.as_deref(),
+        args.start_cell,
+        args.start_movingai.as_deref(),
+    )?;
+    let goal = resolve(
+        &grid,
+        "goal",
+        args.goal.as_deref(),
+        args.goal_cell,
+        args.goal_movingai.as_deref(),
+    )?;
+    let request = PlanRequest::new(&grid, start.cell, goal.cell).with_diagonal(args.diagonal);
     if let Err(e) = validate_request(&request) {
         eprintln!("error: {}: {e}", args.map.display());
+        eprintln!("  {}", describe(&grid, &start));
+        eprintln!("  {}", describe(&grid, &goal));
+        if let Some(why) = blame_inflation(&map, &inflation, [&start, &goal], args.diagonal, &e) {
+            eprintln!("  {why}");
+        }
         return Ok(exit_code_for(&e));
     }
     let safety = match args.safety_radius_m {
@@ -195,19 +436,17 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             safety_radius_m: r,
             ..SafetyParams::default()
         },
-        None if args.inflate_m > 0.0 => {
-            SafetyParams::for_robot(args.inflate_m, grid.resolution_m())
-        }
+        None if kind.is_metric() => SafetyParams::for_robot(robot_radius_m, grid.resolution_m()),
         None => SafetyParams::default(),
     };
     safety.validate()?;
-    let robot = crate::robot::load_robot(args.robot.as_deref())?;
     let objective = MetricsConfig {
         safety,
         energy: Some(crate::robot::default_energy_constants(&robot)?),
         ..MetricsConfig::default()
     };
-    let distance = distance_transform(&grid);
+    // Clearance is measured to the obstacles themselves, not to the inflated cells.
+    let distance = distance_transform(&map);
     // The recorder is created before planning, so a bad output path fails before anything runs.
     let mut recording = if args.recording.any() {
         if args.planner.len() != 1 || args.runs != 1 {
@@ -231,25 +470,28 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         None
     };
     let mut planners = Vec::new();
-    for name in &args.planner {
-        let overrides = overrides_for(name, &args.set)?;
-        planners.push(registry::make_planner_for(name, &overrides, &objective)?);
+    for (name, overrides) in args.planner.iter().zip(&split.per_planner) {
+        let planner = registry::make_planner_for(name, overrides, &objective)
+            .map_err(|e| anyhow::anyhow!("--planner {name}: {e}"))?;
+        planners.push(planner);
     }
     let detail = planners.len() == 1 && args.runs == 1;
+    let optimum_m = registry::make_planner("dijkstra", &[])?
+        .plan(&request, 0, &mut NoopObserver)
+        .ok()
+        .map(|o| o.length_m);
+    let progress = crate::progress::bar(
+        (planners.len() * args.runs) as u64,
+        "planning",
+        planners.iter().any(|p| seeded(p.name())) && (args.runs > 1 || grid.len() > 40_000),
+    );
+    let mut records: Vec<RunRecord> = Vec::new();
     let mut run_values = Vec::new();
     let mut summaries = Vec::new();
-    let optimum_m = if detail {
-        None
-    } else {
-        registry::make_planner("dijkstra", &[])?
-            .plan(&request, 0, &mut NoopObserver)
-            .ok()
-            .map(|o| o.length_m)
-    };
-    let mut detail_result = None;
     for planner in &planners {
         let mut results = Vec::with_capacity(args.runs);
         for r in 0..args.runs {
+            progress.set_message(format!("{} run {}/{}", planner.name(), r + 1, args.runs));
             let seed = args.seed.wrapping_add(r as u64);
             let t0 = Instant::now();
             let result = match recording.as_mut() {
@@ -263,6 +505,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 ),
                 None => planner.plan(&request, seed, &mut NoopObserver),
             };
+            let compute_time_s = t0.elapsed().as_secs_f64();
+            progress.inc(1);
             if let (Some(observer), Ok(o)) = (recording.as_mut(), &result) {
                 use antnav_scenario::RunObserver;
                 let points: Vec<nalgebra::Point2<f64>> = o
@@ -278,32 +522,32 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                     observer.on_paths(&points, &points, &pose(a), &pose(b));
                 }
             }
-            let compute_time_s = t0.elapsed().as_secs_f64();
             if let Err(e @ PlanError::InvalidParameter { .. }) = &result {
-                bail!("planner `{}`: {e}", planner.name());
+                progress.finish_and_clear();
+                bail!("--planner {}: {e}", planner.name());
             }
-            let metrics = match &result {
+            let (metrics, clearance_m) = match &result {
                 Ok(o) => {
                     let config = MetricsConfig {
                         time_term_s: compute_time_s,
                         ..objective
                     };
-                    Some(PathMetrics::evaluate(&o.path, &grid, &distance, &config)?)
+                    (
+                        Some(PathMetrics::evaluate(&o.path, &map, &distance, &config)?),
+                        Some(min_clearance_m(&o.path, &distance)),
+                    )
                 }
-                Err(_) => None,
+                Err(_) => (None, None),
             };
-            run_values.push(run_json(
-                planner.name(),
-                args,
-                &grid,
-                seed,
-                &result,
-                metrics.as_ref(),
+            let record = RunRecord {
+                planner: planner.name().to_string(),
+                result: result.clone(),
+                metrics,
+                clearance_m,
                 compute_time_s,
-            ));
-            if detail {
-                detail_result = Some((result.clone(), metrics, compute_time_s));
-            }
+            };
+            run_values.push(run_json(&record, r, seed, &grid));
+            records.push(record);
             results.push((result, compute_time_s));
         }
         summaries.push(RunSummary::from_outcomes(
@@ -312,107 +556,169 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             optimum_m,
         ));
     }
+    progress.finish_and_clear();
 
     if let Some(observer) = recording {
         observer.finish().context("finishing the recording")?;
     }
-    if let Some((result, metrics, compute_time_s)) = detail_result {
-        let code = match &result {
-            Ok(_) => ExitCode::SUCCESS,
-            Err(e) => exit_code_for(e),
-        };
-        match args.format {
-            Format::Json => println!("{}", serde_json::to_string_pretty(&run_values[0])?),
-            Format::Text => print_detail(
-                args,
-                &grid,
-                start,
-                goal,
-                &result,
-                metrics.as_ref(),
-                compute_time_s,
+    if let Some(svg) = &args.svg {
+        crate::pictures::draw_plan(
+            svg,
+            &args.map.file_name().map_or_else(
+                || args.map.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
             ),
-        }
-        return Ok(code);
+            &map,
+            &grid,
+            &best_runs(&records),
+            start.cell,
+            goal.cell,
+        )?;
     }
+    let blame = records.iter().find_map(|r| match &r.result {
+        Err(e) => blame_inflation(&map, &inflation, [&start, &goal], args.diagonal, e),
+        Ok(_) => None,
+    });
     match args.format {
         Format::Json => {
             let v = json!({
-                "map": args.map.display().to_string(),
-                "diagonal": args.diagonal.name(),
-                "optimum": optimum_m,
-                "summaries": summaries,
+                "query": query_json(args, kind, &grid, &inflation, &start, &goal, &safety, optimum_m),
                 "runs": run_values,
+                "summaries": summaries,
             });
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
         Format::Text => {
             println!(
-                "map {} ({}x{}, {} m cells), start cell {} -> goal cell {}, {}, {} runs from seed {}",
+                "map {} ({}, {}x{} cells of {} m), {}, obstacles inflated by {:.3} m ({})",
                 args.map.display(),
+                kind.name(),
                 grid.width(),
                 grid.height(),
                 grid.resolution_m(),
-                paper_number_from_coord(grid.width(), grid.height(), start)?,
-                paper_number_from_coord(grid.width(), grid.height(), goal)?,
                 args.diagonal,
-                args.runs,
-                args.seed
+                inflation.radius_m,
+                inflation.why
             );
-            if let Some(opt) = optimum_m {
-                println!("Dijkstra optimum: {opt:.3}");
+            println!("{}", describe(&grid, &start));
+            println!("{}", describe(&grid, &goal));
+            match optimum_m {
+                Some(opt) => println!("optimum {opt:.3} m (Dijkstra, same rule and inflation)"),
+                None => println!("optimum: none (Dijkstra found no path)"),
             }
-            println!("{}", RunSummary::header());
-            for s in &summaries {
-                println!("{}", s.row());
-            }
-            println!(
-                "cv = convergence iteration (first iteration at the final best-so-far length); set = iteration from which the iteration-best stays there; n/s = runs that never settled"
-            );
-            for s in &summaries {
-                for (msg, n) in &s.errors {
-                    println!("{}: {n} run(s) failed: {msg}", s.planner);
-                }
+            if detail {
+                print_detail(args, &grid, &start, &goal, &records[0], &safety);
+            } else {
+                print_table(args, &summaries);
             }
         }
+    }
+    if let Some(why) = blame {
+        eprintln!("note: {why}");
     }
     let every_planner_found_a_path = summaries.iter().all(|s| s.successes > 0);
     Ok(if every_planner_found_a_path {
         ExitCode::SUCCESS
+    } else if let Some(Err(e)) = records.first().map(|r| &r.result).filter(|_| detail) {
+        exit_code_for(e)
     } else {
         ExitCode::from(1)
     })
 }
 
-/// The JSON object of one run.
-fn run_json(
-    planner: &str,
+/// The best run of each planner (shortest, then fewest turns), in the order planned.
+fn best_runs(records: &[RunRecord]) -> Vec<crate::pictures::PlannedPath> {
+    let mut best: Vec<(&str, &PlanOutcome)> = Vec::new();
+    for r in records {
+        let Ok(o) = &r.result else { continue };
+        match best.iter_mut().find(|(p, _)| *p == r.planner) {
+            Some((_, b)) => {
+                if o.length_m < b.length_m || (o.length_m == b.length_m && o.turns < b.turns) {
+                    *b = o;
+                }
+            }
+            None => best.push((&r.planner, o)),
+        }
+    }
+    best.into_iter()
+        .map(|(p, o)| crate::pictures::PlannedPath {
+            planner: p.to_string(),
+            length_m: o.length_m,
+            turns: o.turns,
+            cells: o.path.clone(),
+        })
+        .collect()
+}
+
+/// The `query` object of the JSON.
+#[allow(clippy::too_many_arguments)]
+fn query_json(
     args: &PlanArgs,
+    kind: MapKind,
     grid: &OccupancyGrid,
-    seed: u64,
-    result: &Result<PlanOutcome, PlanError>,
-    metrics: Option<&PathMetrics>,
-    compute_time_s: f64,
+    inflation: &Inflation,
+    start: &Endpoint,
+    goal: &Endpoint,
+    safety: &SafetyParams,
+    optimum_m: Option<f64>,
 ) -> Value {
-    let mut v = json!({
-        "planner": planner,
+    let origin = grid.origin();
+    json!({
         "map": args.map.display().to_string(),
+        "map_kind": kind.name(),
+        "width_cells": grid.width(),
+        "height_cells": grid.height(),
+        "resolution_m": grid.resolution_m(),
+        "origin": {"x_m": origin.x_m, "y_m": origin.y_m, "yaw_rad": origin.yaw_rad},
         "diagonal": args.diagonal.name(),
-        "seed": seed,
-        "compute_time_s": compute_time_s,
+        "inflation_m": inflation.radius_m,
+        "inflation_from": inflation.why,
+        "safety_radius_m": safety.safety_radius_m,
+        "start": endpoint_json(grid, start),
+        "goal": endpoint_json(grid, goal),
+        "optimum_m": optimum_m,
+        "optimum_from": "dijkstra on the same grid, rule and inflation",
+        "runs_per_planner": args.runs,
+        "first_seed": args.seed,
+        "units": {
+            "lengths": "m",
+            "times": "s",
+            "energy": "J (Eq. 24-28, analytic, calibrated on the simulated robot)",
+            "path_world_m": "[x, y] cell centres in the map's world frame, m",
+            "path_cells": "[x, y] grid cells: column from the left, row from the bottom",
+            "eq1_cell": "the paper's Eq. 1 number: 1 at the top-left, row by row",
+            "movingai_xy": "[x, y] of MovingAI files: column from the left, row from the top",
+            "safety": "S of Eq. 22, m: sum of clearances / (dangerous points + varpi); with no dangerous point it is sum / varpi (varpi = 1e-6)",
+            "objective": "R of Eq. 31: h_L L + h_S / S + h_E E + h_T T, weighted sum of unlike units",
+            "min_clearance_m": "from path cell centres to the nearest obstacle cell centre of the map before inflation",
+        },
+    })
+}
+
+/// The JSON object of one run.
+fn run_json(r: &RunRecord, index: usize, seed: u64, grid: &OccupancyGrid) -> Value {
+    let mut v = json!({
+        "planner": r.planner,
+        "run": index + 1,
+        "ok": r.result.is_ok(),
+        "compute_time_s": r.compute_time_s,
     });
-    match result {
+    if seeded(&r.planner) {
+        v["seed"] = json!(seed);
+    }
+    match &r.result {
         Ok(o) => {
-            v["length"] = json!(o.length_m);
+            v["length_m"] = json!(o.length_m);
             v["turns"] = json!(o.turns);
-            v["path"] = json!(o.path.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>());
             v["path_world_m"] = json!(
                 o.path
                     .iter()
                     .map(|&c| grid.world_from_cell(c))
                     .collect::<Vec<_>>()
             );
-            v["metrics"] = json!(metrics);
+            v["path_cells"] = json!(o.path.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>());
+            v["min_clearance_m"] = json!(r.clearance_m.filter(|c| c.is_finite()));
+            v["metrics"] = json!(r.metrics);
             let c = o.stats.convergence.unwrap_or_default();
             v["stats"] = json!({
                 "nodes_expanded": o.stats.nodes_expanded,
@@ -428,18 +734,93 @@ fn run_json(
     v
 }
 
-/// Text output of one planner's single run: the map with the path, then the figures.
+/// The table of several planners or runs, with units and a complete legend.
+fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
+    let runs = if args.runs == 1 { "run" } else { "runs" };
+    println!(
+        "{} {runs} per planner; seeded planners from seed {}",
+        args.runs, args.seed
+    );
+    println!(
+        "{:<14} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
+        "planner",
+        "best_m",
+        "mean_m",
+        "std_m",
+        "gap_%",
+        "mgap_%",
+        "cv",
+        "mean",
+        "std",
+        "set",
+        "mean",
+        "n/s",
+        "turns",
+        "success",
+        "hits",
+        "median_s"
+    );
+    let f = |x: Option<f64>, p: usize| x.map_or("–".to_string(), |v| format!("{v:.p$}"));
+    for s in summaries {
+        let l = s.length_m;
+        let gap = |v: Option<f64>| match (v, s.optimum_m) {
+            (Some(v), Some(o)) if o > 0.0 => Some(100.0 * (v - o) / o),
+            _ => None,
+        };
+        let c = s.convergence_best_so_far;
+        let st = s.convergence_settled;
+        let has_iterations = c.is_some() || st.is_some() || s.never_settled > 0;
+        let dash = |x: String| if has_iterations { x } else { "–".into() };
+        println!(
+            "{:<14} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
+            s.planner,
+            f(l.map(|x| x.best), 3),
+            f(l.map(|x| x.mean), 3),
+            f(l.map(|x| x.std), 3),
+            f(gap(l.map(|x| x.best)), 2),
+            f(gap(l.map(|x| x.mean)), 2),
+            f(c.map(|x| x.best), 0),
+            f(c.map(|x| x.mean), 1),
+            f(c.map(|x| x.std), 1),
+            f(st.map(|x| x.best), 0),
+            f(st.map(|x| x.mean), 1),
+            dash(s.never_settled.to_string()),
+            s.best_path_turns.map_or("–".into(), |t| t.to_string()),
+            format!("{}/{}", s.successes, s.runs),
+            s.optimum_hits
+                .map_or("–".into(), |h| format!("{h}/{}", s.runs)),
+            f(s.median_compute_time_s, 4),
+        );
+    }
+    for line in [
+        "best_m, mean_m, std_m: shortest, mean and sample std of the path length over runs with a path, m",
+        "gap_%, mgap_%: best and mean length above the optimum, %",
+        "cv: convergence iteration (first at the final best-so-far length): best, mean, std",
+        "set: iteration from which the iteration-best stays there: best, mean; n/s: runs that never settled",
+        "turns: turns of the best path; success: runs with a path; hits: runs at the optimum (relative 1e-6)",
+        "median_s: median compute time per run, s; –: not applicable (no iterations, or no path)",
+    ] {
+        println!("  {line}");
+    }
+    for s in summaries {
+        for (msg, n) in &s.errors {
+            println!("{}: {n} run(s) failed: {msg}", s.planner);
+        }
+    }
+}
+
+/// Text output of one planner's single run: the map with the path (small maps), then the
+/// figures with their units.
 fn print_detail(
     args: &PlanArgs,
     grid: &OccupancyGrid,
-    start: GridCoord,
-    goal: GridCoord,
-    result: &Result<PlanOutcome, PlanError>,
-    metrics: Option<&PathMetrics>,
-    compute_time_s: f64,
+    start: &Endpoint,
+    goal: &Endpoint,
+    record: &RunRecord,
+    safety: &SafetyParams,
 ) {
-    let planner = &args.planner[0];
-    let o = match result {
+    let planner = &record.planner;
+    let o = match &record.result {
         Ok(o) => o,
         Err(e) => {
             println!("{planner}: no path: {e}");
@@ -456,9 +837,9 @@ fn print_detail(
             let row: String = (0..grid.width())
                 .map(|x| {
                     let c = GridCoord::new(x, y);
-                    if c == start {
+                    if c == start.cell {
                         'S'
-                    } else if c == goal {
+                    } else if c == goal.cell {
                         'G'
                     } else if on_path[grid.index(c)] {
                         '*'
@@ -475,26 +856,47 @@ fn print_detail(
         }
     } else {
         println!(
-            "({}x{} map: too large to draw)",
+            "({}x{} cells: too large to draw as text; --svg FILE draws it)",
             grid.width(),
             grid.height()
         );
     }
-    println!(
-        "planner        {planner} ({}, seed {})",
-        args.diagonal, args.seed
-    );
-    println!("length         {:.4}", o.length_m);
+    let seed = if seeded(planner) {
+        format!(", seed {}", args.seed)
+    } else {
+        String::new()
+    };
+    println!("planner        {planner} ({}{seed})", args.diagonal);
+    println!("length         {:.4} m", o.length_m);
     println!("turns          {}", o.turns);
-    if let Some(m) = metrics {
-        println!(
-            "safety S       {:.4} ({} dangerous points)",
-            m.safety, m.dangerous_points
-        );
-        println!("energy E       {:.4}", m.energy.total);
-        println!("objective R    {:.4}", m.objective);
+    match record.clearance_m {
+        Some(c) if c.is_finite() => println!(
+            "min clearance  {c:.3} m (path cell centres to the nearest obstacle cell centre, uninflated map)"
+        ),
+        _ => println!("min clearance  no obstacle on the map"),
     }
-    println!("compute time   {:.6} s", compute_time_s);
+    if let Some(m) = &record.metrics {
+        if m.dangerous_points == 0 {
+            println!(
+                "safety S       no dangerous point (every path cell at least R_s = {:.3} m from obstacles; Eq. 22 then gives S = {:.1} m, in the JSON)",
+                safety.safety_radius_m, m.safety
+            );
+        } else {
+            println!(
+                "safety S       {:.4} m (Eq. 22; {} dangerous points closer than R_s = {:.3} m)",
+                m.safety, m.dangerous_points, safety.safety_radius_m
+            );
+        }
+        println!(
+            "energy E       {:.3} J (Eq. 24-28, analytic, calibrated on the simulated robot)",
+            m.energy.total
+        );
+        println!(
+            "objective R    {:.4} (Eq. 31: weighted sum of L in m, 1/S, E in J and T in s)",
+            m.objective
+        );
+    }
+    println!("compute time   {:.6} s", record.compute_time_s);
     println!("path cells     {}", o.path.len());
     if small {
         let (w, h) = (grid.width(), grid.height());
@@ -507,10 +909,11 @@ fn print_detail(
             .collect();
         println!("path (Eq. 1 cell numbers) {}", cells.join(" "));
     } else {
-        let [x0, y0] = grid.world_from_cell(start);
-        let [x1, y1] = grid.world_from_cell(goal);
+        let (a, b) = (o.path[0], o.path[o.path.len() - 1]);
         println!(
-            "path           ({x0:.3}, {y0:.3}) m -> ({x1:.3}, {y1:.3}) m; --format json lists every point"
+            "path           {} -> {}; --format json lists every point",
+            grid_and_world(grid, a),
+            grid_and_world(grid, b)
         );
     }
 }
@@ -520,25 +923,45 @@ mod tests {
     use super::*;
 
     #[test]
-    fn overrides_split_by_planner_prefix() {
-        let set = vec!["ants=10".to_string(), "ieaco:alpha=2".to_string()];
-        assert_eq!(
-            overrides_for("aco", &set).unwrap(),
-            vec![("ants".into(), "10".into())]
-        );
-        assert_eq!(
-            overrides_for("ieaco", &set).unwrap(),
-            vec![("ants".into(), "10".into()), ("alpha".into(), "2".into())]
-        );
-        assert!(overrides_for("aco", &["alpha".to_string()]).is_err());
-    }
-
-    #[test]
     fn points_parse_and_reject_garbage() {
         let point = |t| parse_numbers::<2>("start", t, "X,Y in m");
         assert_eq!(point("0.5, 19.5").unwrap(), [0.5, 19.5]);
         assert!(point("1").is_err());
         assert!(point("a,b").is_err());
         assert!(point("nan,1").is_err());
+    }
+
+    #[test]
+    fn positions_are_echoed_in_every_frame() {
+        let grid = OccupancyGrid::new(20, 20, 1.0).unwrap();
+        let e = resolve(&grid, "goal", None, Some(400), None).unwrap();
+        assert_eq!(
+            describe(&grid, &e),
+            "goal cell 400 (Eq. 1) = grid (19, 0) = (19.500, 0.500) m"
+        );
+        let e = resolve(&grid, "start", None, None, Some("3,17")).unwrap();
+        assert_eq!(e.cell, GridCoord::new(3, 2));
+        assert_eq!(
+            describe(&grid, &e),
+            "start MovingAI (3, 17) = grid (3, 2) = (3.500, 2.500) m"
+        );
+        let e = resolve(&grid, "start", Some("0.05,0.05"), None, None).unwrap();
+        assert_eq!(
+            describe(&grid, &e),
+            "start (0.050, 0.050) m, in cell grid (0, 0) = (0.500, 0.500) m (centre)"
+        );
+        let err = resolve(&grid, "start", None, None, Some("3.5,1"))
+            .err()
+            .map(|e| format!("{e:#}"))
+            .unwrap_or_default();
+        assert!(err.contains("whole cell indices"), "{err}");
+        let err = resolve(&grid, "start", Some("25,1"), None, None)
+            .err()
+            .map(|e| format!("{e:#}"))
+            .unwrap_or_default();
+        assert!(
+            err.contains("outside the map") && err.contains("x 0.000..20.000 m"),
+            "{err}"
+        );
     }
 }

@@ -124,28 +124,6 @@ fn parse_pose(flag: &str, text: &str) -> Result<([f64; 2], Option<f64>)> {
     }
 }
 
-/// Planner overrides for `planner` from `--set` (`PLANNER:KEY=VALUE` naming another planner is
-/// an error, since `antnav run` drives one).
-fn overrides(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    for item in set {
-        let (target, kv) = match item.split_once(':') {
-            Some((p, kv)) if !p.contains('=') => (Some(p), kv),
-            _ => (None, item.as_str()),
-        };
-        if let Some(t) = target
-            && t != planner
-        {
-            bail!("--set `{item}` names planner `{t}`, but the run uses `{planner}`");
-        }
-        let Some((k, v)) = kv.split_once('=') else {
-            bail!("--set `{item}`: expected [PLANNER:]KEY=VALUE");
-        };
-        out.push((k.trim().to_string(), v.trim().to_string()));
-    }
-    Ok(out)
-}
-
 /// Runs `antnav run`.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let (world_path, start, goal) = match (&args.pairs, &args.pair) {
@@ -191,7 +169,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     spec.start_yaw_rad = start.1;
     spec.goal_yaw_rad = goal.1;
     spec.seed = args.seed;
-    spec.overrides = overrides(&args.planner, &args.set)?;
+    spec.overrides = crate::plan::overrides_for_one(&args.planner, &args.set)?;
     for item in &args.tracker {
         let Some((k, v)) = item.split_once('=') else {
             bail!("--tracker `{item}`: expected NAME=VALUE");

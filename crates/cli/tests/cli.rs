@@ -36,6 +36,14 @@ fn plan(map: &str, rest: &[&str]) -> Output {
 /// A 5x5 map with a wall that leaves a gap at the top; cell 21 is the bottom-left corner.
 const WALLED: &str = "0 0 0 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n";
 
+/// The path of the first run of the JSON `v`, in cells.
+fn cells(v: &serde_json::Value, run: usize) -> Vec<serde_json::Value> {
+    v["runs"][run]["path_cells"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default()
+}
+
 #[test]
 fn plan_json_has_the_stable_fields_and_exit_0() {
     let map = fixture("json", "walled.txt", WALLED);
@@ -54,27 +62,226 @@ fn plan_json_has_the_stable_fields_and_exit_0() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mut top: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    top.sort_unstable();
+    assert_eq!(top, ["query", "runs", "summaries"]);
+    let q = &v["query"];
+    for key in [
+        "map",
+        "width_cells",
+        "height_cells",
+        "resolution_m",
+        "origin",
+        "diagonal",
+        "inflation_m",
+        "start",
+        "goal",
+        "optimum_m",
+        "units",
+    ] {
+        assert!(q.get(key).is_some(), "missing `query.{key}` in {q}");
+    }
+    assert_eq!(q["resolution_m"], 1.0);
+    assert_eq!(q["diagonal"], "no-corner-cutting");
+    // Cell 21 of the 5x5 map is the bottom-left corner: grid (0, 0), centre (0.5, 0.5) m.
+    assert_eq!(q["start"]["cell"], serde_json::json!([0, 0]));
+    assert_eq!(q["start"]["eq1_cell"], 21);
+    assert_eq!(q["start"]["movingai_xy"], serde_json::json!([0, 4]));
+    assert_eq!(q["start"]["world_m"], serde_json::json!([0.5, 0.5]));
+    assert_eq!(q["start"]["given"], "--start-cell 21");
+    let run = &v["runs"][0];
     for key in [
         "planner",
-        "length",
+        "length_m",
         "turns",
-        "path",
+        "path_world_m",
+        "path_cells",
+        "min_clearance_m",
         "metrics",
         "compute_time_s",
     ] {
-        assert!(v.get(key).is_some(), "missing `{key}` in {v}");
+        assert!(run.get(key).is_some(), "missing `{key}` in {run}");
     }
-    assert_eq!(v["planner"], "astar");
+    assert_eq!(run["planner"], "astar");
+    // A* is deterministic: no seed.
+    assert!(run.get("seed").is_none(), "{run}");
     // Around the wall through the gap in the top row, without corner cutting: (0,0) -> (1,1)
     // diagonally, up to (1,4), across to (3,4), down to (3,1), diagonally to (4,0): 8 + 2·√2.
-    let length = v["length"].as_f64().unwrap();
+    let length = run["length_m"].as_f64().unwrap();
     assert!(
         (length - (8.0 + 2.0 * std::f64::consts::SQRT_2)).abs() < 1e-9,
         "{length}"
     );
-    let path = v["path"].as_array().unwrap();
+    let path = cells(&v, 0);
     assert_eq!(path.first().unwrap(), &serde_json::json!([0, 0]));
     assert_eq!(path.last().unwrap(), &serde_json::json!([4, 0]));
+    let world = run["path_world_m"].as_array().unwrap();
+    assert_eq!(world.len(), path.len());
+    assert_eq!(world.last().unwrap(), &serde_json::json!([4.5, 0.5]));
+    assert_eq!(v["summaries"].as_array().map(Vec::len), Some(1));
+}
+
+#[test]
+fn the_json_shape_is_the_same_for_one_and_many_runs() {
+    let map = fixture("shape", "walled.txt", WALLED);
+    let m = map.to_str().unwrap();
+    let shape = |v: &serde_json::Value| {
+        let mut keys: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        keys.sort_unstable();
+        let mut run_keys: Vec<String> = v["runs"][0].as_object().unwrap().keys().cloned().collect();
+        run_keys.retain(|k| k != "seed");
+        run_keys.sort_unstable();
+        let mut q: Vec<String> = v["query"].as_object().unwrap().keys().cloned().collect();
+        q.sort_unstable();
+        (keys, run_keys, q)
+    };
+    let one = plan(
+        m,
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--planner",
+            "ieaco",
+            "--set",
+            "ants=4",
+            "--set",
+            "iterations=3",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(one.status.code(), Some(0), "{}", stderr(&one));
+    let many = plan(
+        m,
+        &[
+            "--start-cell",
+            "21",
+            "--goal-cell",
+            "25",
+            "--planner",
+            "ieaco,astar",
+            "--set",
+            "ants=4",
+            "--set",
+            "iterations=3",
+            "--runs",
+            "2",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(many.status.code(), Some(0), "{}", stderr(&many));
+    let one: serde_json::Value = serde_json::from_slice(&one.stdout).unwrap();
+    let many: serde_json::Value = serde_json::from_slice(&many.stdout).unwrap();
+    assert_eq!(shape(&one), shape(&many));
+    // The colony runs: seeded from --seed, with iterations and ants in their stats.
+    let runs = many["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    assert_eq!(runs[0]["planner"], "ieaco");
+    assert_eq!(runs[0]["seed"], 1);
+    assert_eq!(runs[1]["seed"], 2);
+    assert_eq!(runs[0]["stats"]["iterations"], 3);
+    assert_eq!(runs[0]["stats"]["ants_total"], 12);
+    assert!(runs[2].get("seed").is_none());
+    let summaries = many["summaries"].as_array().unwrap();
+    assert_eq!(summaries[0]["planner"], "ieaco");
+    assert_eq!(summaries[0]["runs"], 2);
+    let optimum = many["query"]["optimum_m"].as_f64().unwrap();
+    assert_eq!(summaries[1]["optimum_hits"], 2);
+    assert!((summaries[1]["length_m"]["best"].as_f64().unwrap() - optimum).abs() < 1e-12);
+    // Each path in the JSON is a connected chain of cells from start to goal.
+    for r in runs {
+        let path = r["path_cells"].as_array().unwrap();
+        assert_eq!(path[0], serde_json::json!([0, 0]));
+        assert_eq!(path[path.len() - 1], serde_json::json!([4, 0]));
+        for w in path.windows(2) {
+            let d = |i: usize| (w[0][i].as_i64().unwrap() - w[1][i].as_i64().unwrap()).abs();
+            assert!(d(0) <= 1 && d(1) <= 1 && d(0) + d(1) > 0, "{r}");
+        }
+    }
+}
+
+#[test]
+fn a_set_for_a_planner_not_listed_or_a_missing_key_is_an_error() {
+    let map = fixture("strict-set", "walled.txt", WALLED);
+    let m = map.to_str().unwrap();
+    let q = ["--start-cell", "21", "--goal-cell", "25"];
+    let with = |rest: &[&str]| {
+        let mut a = q.to_vec();
+        a.extend_from_slice(rest);
+        plan(m, &a)
+    };
+    for (typo, planner) in [("iaeco", "iaeco"), ("aco", "aco"), ("astar", "astar")] {
+        let set = format!("{typo}:ants=3");
+        let o = with(&["--planner", "ieaco", "--set", &set]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!(
+                "--set {set}: no planner `{planner}` in --planner ieaco"
+            )),
+            "{}",
+            stderr(&o)
+        );
+    }
+    let o = with(&["--planner", "ieaco", "--set", "ieaco:antz=3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("has no parameter `antz`"),
+        "{}",
+        stderr(&o)
+    );
+    // A global --set reaches the planners that have the key and names the ones it skipped.
+    let o = with(&[
+        "--planner",
+        "ieaco,astar",
+        "--set",
+        "ants=4",
+        "--set",
+        "iterations=2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--set ants=4 applies to ieaco; skipped astar (no parameter `ants`)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("override"), "{}", stderr(&o));
+}
+
+#[test]
+fn echoed_positions_name_their_frame_and_show_metres() {
+    let map = fixture("frames", "walled.txt", WALLED);
+    let m = map.to_str().unwrap();
+    let o = plan(m, &["--start", "0.3,0.7", "--goal-cell", "25"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("start (0.300, 0.700) m, in cell grid (0, 0) = (0.500, 0.500) m (centre)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("goal cell 25 (Eq. 1) = grid (4, 0) = (4.500, 0.500) m"),
+        "{out}"
+    );
+    assert!(out.contains("length         10.8284 m"), "{out}");
+    // MovingAI x, y count rows from the top: (0, 4) is the bottom-left cell.
+    let o = plan(
+        m,
+        &[
+            "--start-movingai",
+            "0,4",
+            "--goal-movingai",
+            "4,4",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["query"]["start"]["cell"], serde_json::json!([0, 0]));
+    assert_eq!(v["query"]["goal"]["cell"], serde_json::json!([4, 0]));
 }
 
 #[test]
@@ -181,7 +388,12 @@ fn several_planners_print_one_table_with_the_optimum() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("Dijkstra optimum"), "{out}");
+    assert!(
+        out.contains("optimum 10.828 m (Dijkstra, same rule and inflation)"),
+        "{out}"
+    );
+    assert!(out.contains("best_m") && out.contains("gap_%"), "{out}");
+    assert!(!out.contains("1 runs"), "{out}");
     let rows: Vec<&str> = out
         .lines()
         .filter(|l| l.starts_with("astar") || l.starts_with("dijkstra"))
