@@ -1,9 +1,9 @@
 //! `antnav drive`: drive the simulated robot with a constant command or a command script and
-//! print the trajectory summary and the energy drawn.
+//! print the trajectory (sampled at 10 Hz in the JSON and `--csv`), contacts and the energy drawn.
 //!
-//! A script (`--script FILE`) has one `t v omega` line per command change (s, m/s, rad/s;
-//! `#` starts a comment); each command holds from its time until the next line's, the robot
-//! stands still before the first.
+//! A script (`--script FILE`) has one `t,v,omega` line per command change (s, m/s, rad/s;
+//! commas or spaces between the numbers, as `--cmd`; `#` starts a comment); each command holds
+//! from its time until the next line's, the robot stands still before the first.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -30,13 +30,18 @@ pub enum Format {
 /// Flags of `antnav drive`.
 #[derive(Debug, clap::Args)]
 pub struct DriveArgs {
-    /// World file (TOML, see worlds/).
+    /// World: a `.toml` world file (see worlds/), a ROS map_server `.yaml` (occupied and unknown
+    /// cells become obstacles), or a grid map (`.map`, 0/1 matrix: blocks of `--cell-size-m`).
     #[arg(long)]
     world: PathBuf,
+    /// Cell size of a grid map given as `--world`, m.
+    #[arg(long, default_value_t = 1.0)]
+    cell_size_m: f64,
     /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
     #[arg(long, default_value = "robots/turtlebot3_burger.urdf")]
     robot: PathBuf,
-    /// Constant command `V,OMEGA`: forward speed m/s, yaw rate rad/s.
+    /// Constant command `V,OMEGA`: forward speed m/s, yaw rate rad/s. Beyond what the motors
+    /// reach the robot drives at its limit, with a warning.
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -44,15 +49,22 @@ pub struct DriveArgs {
         required_unless_present = "script"
     )]
     cmd: Option<String>,
-    /// Command script: lines `t v omega` (s, m/s, rad/s).
+    /// Command script: lines `t,v,omega` (s, m/s, rad/s; commas or spaces).
     #[arg(long)]
     script: Option<PathBuf>,
-    /// Simulated duration, s.
+    /// Simulated duration, s (at most one simulated day, 86400 s).
     #[arg(long = "for", value_name = "SECONDS", allow_hyphen_values = true)]
     for_s: String,
-    /// Start pose `X,Y,YAW`: m, m, rad. Default: the centre of the world's bounds, heading +x.
+    /// Start pose `X,Y[,YAW]`: world frame, m; YAW with its unit (`90deg`, `1.57rad`), default
+    /// 0 (heading +x). Default pose: the centre of the world's bounds, heading +x.
     #[arg(long, allow_hyphen_values = true)]
     start: Option<String>,
+    /// Also write the sampled trajectory (10 Hz) as CSV to this file.
+    #[arg(long, value_name = "FILE.csv")]
+    csv: Option<PathBuf>,
+    /// Draw the world and the trajectory to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
     /// Physics rate, Hz.
     #[arg(long, default_value_t = 200.0)]
     physics_hz: f64,
@@ -86,9 +98,16 @@ impl From<Scope> for EnergyScope {
     }
 }
 
-/// Parses `--for`: a positive, finite number of seconds.
+/// The longest `--for`, s: one simulated day (about 25 s of computing at the simulator's speed
+/// in the office); a longer one is far more likely a typo (`1e12` for `12`) than a wish.
+const MAX_DURATION_S: f64 = 86_400.0;
+
+/// Parses `--for`: a positive, finite number of seconds up to [`MAX_DURATION_S`].
 fn parse_duration(text: &str) -> Result<f64> {
     match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > MAX_DURATION_S => bail!(
+            "--for `{text}`: {v} s is more than one simulated day ({MAX_DURATION_S} s); drive in shorter pieces"
+        ),
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
         Ok(v) => {
             bail!("--for `{text}`: the duration must be a positive number of seconds, got {v}")
@@ -114,9 +133,12 @@ fn parse_script(text: &str, name: &str) -> Result<Vec<ScriptLine>> {
         if content.is_empty() {
             continue;
         }
-        let fields: Vec<&str> = content.split_whitespace().collect();
+        let fields: Vec<&str> = content
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|f| !f.is_empty())
+            .collect();
         let [t, v, omega] = fields[..] else {
-            bail!("{name}:{line_no}: expected `t v omega` (s, m/s, rad/s), found `{content}`");
+            bail!("{name}:{line_no}: expected `t,v,omega` (s, m/s, rad/s), found `{content}`");
         };
         let number = |field: &str, what: &str| -> Result<f64> {
             field
@@ -165,10 +187,45 @@ fn script_command(lines: &[ScriptLine], t_s: f64) -> DriveCommand {
     }
 }
 
-/// Collects the summary plus the first contact.
+/// The trajectory's sampling interval, s.
+const SAMPLE_S: f64 = 0.1;
+
+/// One trajectory sample: the step at or after each multiple of [`SAMPLE_S`], and the last.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+struct Sample {
+    t_s: f64,
+    x_m: f64,
+    y_m: f64,
+    yaw_rad: f64,
+    v_m_s: f64,
+    omega_rad_s: f64,
+    power_w: f64,
+    energy_j: f64,
+    contact: bool,
+}
+
+impl Sample {
+    fn of(step: &SimStep) -> Self {
+        Self {
+            t_s: step.time_s,
+            x_m: step.world_from_robot.translation.x,
+            y_m: step.world_from_robot.translation.y,
+            yaw_rad: step.world_from_robot.rotation.angle(),
+            v_m_s: step.twist.forward_m_s,
+            omega_rad_s: step.twist.yaw_rate_rad_s,
+            power_w: step.power_w,
+            energy_j: step.energy_j,
+            contact: !step.contacts.is_empty(),
+        }
+    }
+}
+
+/// Collects the summary, the first contact and the sampled trajectory.
 struct Collector {
     summary: TrajectorySummary,
     first_contact_s: Option<f64>,
+    samples: Vec<Sample>,
+    next_sample_s: f64,
 }
 
 impl SimObserver for Collector {
@@ -177,13 +234,19 @@ impl SimObserver for Collector {
         if self.first_contact_s.is_none() && !step.contacts.is_empty() {
             self.first_contact_s = Some(step.time_s);
         }
+        if step.time_s + 1e-9 >= self.next_sample_s {
+            self.samples.push(Sample::of(step));
+            self.next_sample_s += SAMPLE_S;
+        }
     }
 }
 
 /// Everything the run reports.
 struct Report {
     world: String,
+    world_shapes: World,
     robot: String,
+    warnings: Vec<String>,
     physics_hz: f64,
     energy_scope: EnergyScope,
     baseline: antnav_robot::Electronics,
@@ -192,9 +255,21 @@ struct Report {
     last: Option<SimStep>,
 }
 
+/// The command at each step's start time, s.
+type CommandFn = Box<dyn Fn(f64) -> DriveCommand>;
+
 /// Runs `antnav drive`.
 pub fn run(args: &DriveArgs) -> Result<ExitCode> {
     let report = simulate(args)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(csv) = &args.csv {
+        crate::args::write_whole(csv, &to_csv(&report.collector.samples)?)?;
+    }
+    if let Some(svg) = &args.svg {
+        draw(svg, &report)?;
+    }
     match args.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&to_json(&report))?),
         Format::Text => print_text(&report),
@@ -210,26 +285,56 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
             args.physics_hz
         );
     }
-    let command: Box<dyn Fn(f64) -> DriveCommand> = match (&args.cmd, &args.script) {
+    let (command, commands): (CommandFn, Vec<(String, f64, f64)>) = match (&args.cmd, &args.script)
+    {
         (Some(cmd), _) => {
-            let [v_m_s, omega_rad_s] = parse_numbers::<2>("cmd", cmd, "V,OMEGA in m/s and rad/s")?;
-            Box::new(move |_| DriveCommand::Unicycle { v_m_s, omega_rad_s })
+            let spaced = cmd.split_whitespace().collect::<Vec<_>>().join(",");
+            let [v_m_s, omega_rad_s] =
+                parse_numbers::<2>("cmd", &spaced, "V,OMEGA in m/s and rad/s")?;
+            (
+                Box::new(move |_| DriveCommand::Unicycle { v_m_s, omega_rad_s }),
+                vec![(format!("--cmd {cmd}"), v_m_s, omega_rad_s)],
+            )
         }
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read script {}", path.display()))?;
-            let lines = parse_script(&text, &path.display().to_string())?;
-            Box::new(move |t| script_command(&lines, t))
+            let name = path.display().to_string();
+            let lines = parse_script(&text, &name)?;
+            let listed = lines
+                .iter()
+                .map(|l| (format!("{name} at {} s", l.t_s), l.v_m_s, l.omega_rad_s))
+                .collect();
+            (Box::new(move |t| script_command(&lines, t)), listed)
         }
         (None, None) => bail!("give --cmd V,OMEGA or --script FILE"),
     };
-    // The world's error names the file and carries the cause in its message.
-    let world = World::from_file(&args.world).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if !(args.cell_size_m.is_finite() && args.cell_size_m > 0.0) {
+        bail!(
+            "--cell-size-m {}: must be a positive number of metres",
+            args.cell_size_m
+        );
+    }
+    let world = crate::maps::load_world(&args.world, args.cell_size_m)?;
     let model = antnav_robot::load_urdf_file(&args.robot)?;
+    let (v_max, w_max) = (
+        model.max_linear_speed_m_s(),
+        model.max_angular_speed_rad_s(),
+    );
+    let mut warnings = Vec::new();
+    for (what, v, w) in &commands {
+        // A wheel's speed is v ± ω·b/2; the motors cap it at v_max.
+        let wheel = v.abs() + w.abs() * model.wheel_separation_m / 2.0;
+        if wheel > v_max * (1.0 + 1e-9) {
+            warnings.push(format!(
+                "{what}: v = {v} m/s, omega = {w} rad/s asks a wheel for {wheel:.3} m/s, more than the motors reach ({v_max:.3} m/s at the wheel, so at most {v_max:.3} m/s straight or {w_max:.3} rad/s on the spot); the robot drives at its limit"
+            ));
+        }
+    }
     let start = match &args.start {
         Some(text) => {
-            let [x, y, yaw] = parse_numbers::<3>("start", text, "X,Y,YAW in m, m, rad")?;
-            Isometry2::new(Vector2::new(x, y), yaw)
+            let ([x, y], yaw) = crate::args::parse_pose("start", text)?;
+            Isometry2::new(Vector2::new(x, y), yaw.unwrap_or(0.0))
         }
         None => Isometry2::new(
             (world.bounds.min_m.coords + world.bounds.max_m.coords) / 2.0,
@@ -243,7 +348,7 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
     let mut sim = Sim::new(&world, &model, start, config).map_err(|e| match e {
         antnav_sim::SimError::StartInCollision { .. } => {
             anyhow::anyhow!(
-                "{e} (start at {}; choose another with --start X,Y,YAW)",
+                "{e} (start at {}; choose another with --start X,Y[,YAW])",
                 describe_pose(&start)
             )
         }
@@ -252,11 +357,38 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
     let mut collector = Collector {
         summary: TrajectorySummary::new(start),
         first_contact_s: None,
+        samples: Vec::new(),
+        next_sample_s: SAMPLE_S,
     };
-    let last = sim.run(duration_s, command, &mut collector);
+    // In pieces of 60 simulated seconds, so long drives show progress.
+    let pieces = (duration_s / 60.0).ceil().max(1.0) as u64;
+    let progress = crate::progress::bar(pieces, "driving", duration_s > 3600.0);
+    let steps_total = (duration_s * args.physics_hz).round() as u64;
+    let mut done = 0u64;
+    let mut last = None;
+    for k in 1..=pieces {
+        let until = ((k as f64 * 60.0).min(duration_s) * args.physics_hz).round() as u64;
+        let n = until.min(steps_total).saturating_sub(done);
+        if n == 0 {
+            continue;
+        }
+        if let Some(step) = sim.run(n as f64 / args.physics_hz, &command, &mut collector) {
+            last = Some(step);
+        }
+        done += n;
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    if let Some(l) = &last
+        && collector.samples.last().map(|s| s.t_s) != Some(l.time_s)
+    {
+        collector.samples.push(Sample::of(l));
+    }
     Ok(Report {
         world: display_name(&args.world),
+        world_shapes: world,
         robot: display_name(&args.robot),
+        warnings,
         physics_hz: args.physics_hz,
         energy_scope: args.energy_scope.into(),
         baseline: model.electronics.clone(),
@@ -272,11 +404,95 @@ fn display_name(path: &Path) -> String {
 
 fn describe_pose(pose: &Isometry2<f64>) -> String {
     format!(
-        "({:.3} m, {:.3} m, {:.3} rad)",
+        "({:.3} m, {:.3} m, {:.1}°)",
         pose.translation.x,
         pose.translation.y,
-        pose.rotation.angle()
+        pose.rotation.angle().to_degrees()
     )
+}
+
+/// An obstacle of the world by its shape and place, for contact reports.
+fn describe_obstacle(world: &World, index: usize) -> String {
+    use antnav_world::Shape;
+    match world.obstacles.get(index) {
+        Some(Shape::Rectangle {
+            centre_m,
+            half_extents_m,
+            yaw_rad,
+        }) => {
+            let turned = if *yaw_rad == 0.0 {
+                String::new()
+            } else {
+                format!(" turned {:.0}°", yaw_rad.to_degrees())
+            };
+            format!(
+                "rectangle {:.2} x {:.2} m at ({:.2}, {:.2}) m{turned}",
+                2.0 * half_extents_m.x,
+                2.0 * half_extents_m.y,
+                centre_m.x,
+                centre_m.y
+            )
+        }
+        Some(Shape::Circle { centre_m, radius_m }) => format!(
+            "circle r {radius_m:.2} m at ({:.2}, {:.2}) m",
+            centre_m.x, centre_m.y
+        ),
+        Some(Shape::Polygon { vertices_m }) => {
+            let n = vertices_m.len().max(1) as f64;
+            let (sx, sy) = vertices_m
+                .iter()
+                .fold((0.0, 0.0), |(a, b), p| (a + p.x, b + p.y));
+            format!(
+                "polygon of {} vertices around ({:.2}, {:.2}) m",
+                vertices_m.len(),
+                sx / n,
+                sy / n
+            )
+        }
+        None => format!("obstacle {index}"),
+    }
+}
+
+/// The sampled trajectory as CSV, one header line then one line per sample.
+fn to_csv(samples: &[Sample]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for s in samples {
+        w.serialize(s).context("writing the trajectory CSV")?;
+    }
+    w.into_inner().context("writing the trajectory CSV")
+}
+
+/// Draws the world (rasterised at its resolution) and the trajectory into `svg`.
+fn draw(svg: &Path, report: &Report) -> Result<()> {
+    use antnav_scenario::plots::{MapLine, MapPlot, map_plot};
+    let grid = report.world_shapes.rasterise()?;
+    let points: Vec<(f64, f64)> =
+        std::iter::once((report.start.translation.x, report.start.translation.y))
+            .chain(report.collector.samples.iter().map(|s| (s.x_m, s.y_m)))
+            .collect();
+    let end = *points.last().unwrap_or(&points[0]);
+    let s = &report.collector.summary;
+    let title = format!(
+        "{}: driven {:.2} m in {:.1} s",
+        report.world, s.distance_m, s.duration_s
+    );
+    map_plot(
+        svg,
+        &MapPlot {
+            title: &title,
+            grid: &grid,
+            inflated: None,
+            lines: &[MapLine {
+                label: format!("trajectory ({} contact steps)", s.contact_steps),
+                colour: 1,
+                points_m: points.clone(),
+                width_px: 2,
+            }],
+            endpoints: &[(points[0], end)],
+            endpoint_labels: ["start", "end"],
+        },
+    )
+    .with_context(|| format!("drawing {}", svg.display()))
 }
 
 fn to_json(report: &Report) -> serde_json::Value {
@@ -299,7 +515,12 @@ fn to_json(report: &Report) -> serde_json::Value {
         "final_yaw_rate_rad_s": last.map_or(0.0, |l| l.twist.yaw_rate_rad_s),
         "contact_steps": s.contact_steps,
         "first_contact_s": report.collector.first_contact_s,
-        "obstacles_touched": s.obstacles_touched,
+        "obstacles_touched": s.obstacles_touched.iter().map(|&i| json!({
+            "index": i,
+            "shape": describe_obstacle(&report.world_shapes, i),
+        })).collect::<Vec<_>>(),
+        "trajectory_sample_s": SAMPLE_S,
+        "trajectory": report.collector.samples,
         "in_contact_at_end": last.is_some_and(|l| !l.contacts.is_empty()),
         "energy_j": s.energy_j,
         "mean_power_w": s.mean_power_w(),
@@ -330,24 +551,29 @@ fn print_text(report: &Report) {
     println!("start {}", describe_pose(&report.start));
     println!("end   {}", describe_pose(&end));
     println!(
-        "distance {:.3} m  turned {:.3} rad  mean speed {:.4} m/s  max speed {:.4} m/s",
+        "distance {:.3} m  turned {:.1}°  mean speed {:.4} m/s  max speed {:.4} m/s",
         s.distance_m,
-        s.turned_rad,
+        s.turned_rad.to_degrees(),
         s.mean_speed_m_s(),
         s.max_speed_m_s
     );
     match report.collector.first_contact_s {
         None => println!("contacts none"),
-        Some(t) => println!(
-            "contacts {} steps, first at {t:.3} s, obstacles {:?}{}",
-            s.contact_steps,
-            s.obstacles_touched,
-            if report.last.as_ref().is_some_and(|l| !l.contacts.is_empty()) {
-                ", touching at the end"
-            } else {
-                ""
+        Some(t) => {
+            println!(
+                "contacts {} steps ({:.2} s), first at {t:.3} s{}, with:",
+                s.contact_steps,
+                s.contact_steps as f64 / report.physics_hz,
+                if report.last.as_ref().is_some_and(|l| !l.contacts.is_empty()) {
+                    ", touching at the end"
+                } else {
+                    ""
+                }
+            );
+            for &i in &s.obstacles_touched {
+                println!("  {}", describe_obstacle(&report.world_shapes, i));
             }
-        ),
+        }
     }
     println!(
         "energy {:.3} J  mean power {:.3} W  max power {:.3} W (one step)",
@@ -368,6 +594,10 @@ fn print_text(report: &Report) {
         s.peak_power_w,
         s.peak_power_window_s * 1000.0,
         s.peak_winding_current_a
+    );
+    println!(
+        "trajectory: {} samples every {SAMPLE_S} s in --format json and --csv FILE",
+        report.collector.samples.len()
     );
 }
 
@@ -402,6 +632,14 @@ mod tests {
             err.as_deref(),
             Some("--for `-1`: the duration must be a positive number of seconds, got -1")
         );
+        let err = parse_duration("1e12").err().map(|e| e.to_string());
+        assert_eq!(
+            err.as_deref(),
+            Some(
+                "--for `1e12`: 1000000000000 s is more than one simulated day (86400 s); drive in shorter pieces"
+            )
+        );
+        assert_eq!(parse_duration("86400").ok(), Some(86400.0));
         assert!(
             parse_duration("0").is_err()
                 && parse_duration("soon").is_err()
@@ -412,7 +650,7 @@ mod tests {
     #[test]
     fn scripts_parse_with_file_and_line_in_errors() {
         let lines =
-            parse_script("# route\n0 0.2 0\n\n2.5 0 1.0  # spin\n", "r.txt").unwrap_or_default();
+            parse_script("# route\n0 0.2 0\n\n2.5, 0, 1.0  # spin\n", "r.txt").unwrap_or_default();
         assert_eq!(lines.len(), 2);
         assert_eq!(
             script_command(&lines, 1.0),
@@ -438,7 +676,7 @@ mod tests {
         };
         assert_eq!(
             err("0 0.2\n"),
-            "r.txt:1: expected `t v omega` (s, m/s, rad/s), found `0 0.2`"
+            "r.txt:1: expected `t,v,omega` (s, m/s, rad/s), found `0 0.2`"
         );
         assert_eq!(
             err("0 0.2 0\n1 x 0\n"),
@@ -467,6 +705,9 @@ mod tests {
     ) -> DriveArgs {
         DriveArgs {
             world: repo(world),
+            cell_size_m: 1.0,
+            csv: None,
+            svg: None,
             robot: repo("robots/turtlebot3_burger.urdf"),
             cmd: cmd.map(str::to_owned),
             script,
@@ -486,7 +727,7 @@ mod tests {
             Some("0.2,0"),
             None,
             "2",
-            Some("0.6,4.25,0"),
+            Some("0.6,4.25,0deg"),
         ));
         let report = report.unwrap_or_else(|e| panic!("{e:#}"));
         let json = to_json(&report);
@@ -525,7 +766,7 @@ mod tests {
             Some("0.2,0"),
             None,
             "2",
-            Some("0.6,4.25,0"),
+            Some("0.6,4.25,0deg"),
         );
         whole.energy_scope = Scope::Robot;
         let whole = to_json(&simulate(&whole).unwrap_or_else(|e| panic!("{e:#}")));
@@ -557,7 +798,7 @@ mod tests {
         let missing_script = args(office, None, Some(repo("scripts/absent.txt")), "1", None);
         assert!(err(missing_script).starts_with("cannot read script"));
         // (0, 0) is inside the office's corner walls.
-        let msg = err(args(office, Some("0.2,0"), None, "1", Some("0,0,0")));
+        let msg = err(args(office, Some("0.2,0"), None, "1", Some("0,0")));
         assert!(
             msg.contains("overlaps obstacle") && msg.contains("--start"),
             "{msg}"

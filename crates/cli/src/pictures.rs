@@ -64,6 +64,7 @@ pub fn draw_plan(
             inflated: Some(inflated),
             lines: &lines,
             endpoints: &[(ends[0], ends[1])],
+            endpoint_labels: ["start", "goal"],
         },
     )
     .with_context(|| format!("drawing {}", svg.display()))

@@ -14,7 +14,6 @@ use antnav_plan::postprocess::PostProcess;
 use antnav_scenario::{EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
 use anyhow::{Context, Result, bail};
 
-use crate::args::parse_numbers;
 use crate::maps::load_world;
 
 /// Output format.
@@ -42,7 +41,7 @@ pub struct RunArgs {
     /// Default: the TurtleBot3 Burger of robots/, built in.
     #[arg(long)]
     robot: Option<PathBuf>,
-    /// Start pose `X,Y[,YAW]`: world frame, m; YAW in rad, or with a `deg` suffix (`90deg`).
+    /// Start pose `X,Y[,YAW]`: world frame, m; YAW with its unit, `90deg` or `1.57rad`.
     /// Without YAW the robot starts facing its path.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "pair")]
     start: Option<String>,
@@ -97,33 +96,6 @@ pub struct RunArgs {
     recording: crate::record::RecordArgs,
 }
 
-/// Parses `X,Y[,YAW]` (YAW in rad, or with a `deg`/`rad` suffix).
-fn parse_pose(flag: &str, text: &str) -> Result<([f64; 2], Option<f64>)> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    match parts.len() {
-        2 => Ok((parse_numbers::<2>(flag, text, "X,Y[,YAW] in m")?, None)),
-        3 => {
-            let xy = parse_numbers::<2>(flag, &parts[..2].join(","), "X,Y[,YAW] in m")?;
-            let yaw = parts[2];
-            let (number, degrees) = if let Some(n) = yaw.strip_suffix("deg") {
-                (n, true)
-            } else {
-                (yaw.strip_suffix("rad").unwrap_or(yaw), false)
-            };
-            let value = number
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .with_context(|| {
-                    format!("--{flag} `{text}`: yaw `{yaw}` is not a number (rad, or `90deg`)")
-                })?;
-            Ok((xy, Some(if degrees { value.to_radians() } else { value })))
-        }
-        _ => bail!("--{flag} `{text}`: expected X,Y or X,Y,YAW"),
-    }
-}
-
 /// Runs `antnav run`.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let (world_path, start, goal) = match (&args.pairs, &args.pair) {
@@ -158,8 +130,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
         _ => {
             let world = args.world.clone().context("--world is required")?;
-            let start = parse_pose("start", args.start.as_deref().unwrap_or_default())?;
-            let goal = parse_pose("goal", args.goal.as_deref().unwrap_or_default())?;
+            let start =
+                crate::args::parse_pose("start", args.start.as_deref().unwrap_or_default())?;
+            let goal = crate::args::parse_pose("goal", args.goal.as_deref().unwrap_or_default())?;
             (world, start, goal)
         }
     };

@@ -63,7 +63,7 @@ fn a_run_prints_exactly_the_result_keys_and_exits_0() {
         "--start",
         "0.3,0.3,0deg",
         "--goal",
-        "2.2,2.2,1.5708",
+        "2.2,2.2,1.5708rad",
         "--format",
         "json",
     ]);

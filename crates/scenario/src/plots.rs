@@ -49,6 +49,8 @@ pub struct MapPlot<'a> {
     pub lines: &'a [MapLine],
     /// Start and goal pairs, world m.
     pub endpoints: &'a [(Xy, Xy)],
+    /// The legend's names of the two ends, e.g. `["start", "goal"]` or `["start", "end"]`.
+    pub endpoint_labels: [&'a str; 2],
 }
 
 /// Plot width, px.
@@ -194,7 +196,7 @@ pub fn map_plot(path: &Path, plot: &MapPlot<'_>) -> Result<(), PlotError> {
             .map_err(|x| e(format!("{x:?}")))?;
         if i == 0 {
             starts
-                .label("start")
+                .label(plot.endpoint_labels[0])
                 .legend(|(x, y)| Circle::new((x + 10, y), 6, GREEN.filled()));
         }
         let goals = chart
@@ -202,7 +204,7 @@ pub fn map_plot(path: &Path, plot: &MapPlot<'_>) -> Result<(), PlotError> {
             .map_err(|x| e(format!("{x:?}")))?;
         if i == 0 {
             goals
-                .label("goal")
+                .label(plot.endpoint_labels[1])
                 .legend(|(x, y)| Circle::new((x + 10, y), 6, RED.filled()));
         }
     }
@@ -221,7 +223,7 @@ pub fn map_plot(path: &Path, plot: &MapPlot<'_>) -> Result<(), PlotError> {
                     (x0 - 0.01 * span_x, y0 - 0.02 * span_y),
                     (x0 + bar + 0.01 * span_x, y0 + 0.06 * span_y),
                 ],
-                WHITE.mix(0.85).filled(),
+                WHITE.filled(),
             )
             .into_dyn(),
             PathElement::new(vec![(x0, y0), (x0 + bar, y0)], BLACK.stroke_width(3)).into_dyn(),
@@ -376,6 +378,7 @@ mod tests {
                     width_px: 2,
                 }],
                 endpoints: &[(pts[0], pts[2])],
+                endpoint_labels: ["start", "goal"],
             },
         )
         .unwrap_or_else(|e| panic!("{e}"));

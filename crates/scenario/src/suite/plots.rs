@@ -104,6 +104,7 @@ fn map_plot(
             inflated: None,
             lines: &lines,
             endpoints,
+            endpoint_labels: ["start", "goal"],
         },
     )
     .map_err(plot_err)
