@@ -1,4 +1,8 @@
 //! `antnav movingai`: check a planner against every scenario of a MovingAI `.scen` file.
+//!
+//! Exit 0 when every scenario's length matches the file's optimum (within its printed
+//! precision), 1 when any does not. The exact planners must match every one; a colony planner
+//! (seed 0) is checked the same way, so its misses are counted and listed and the exit is 1.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,7 +22,8 @@ pub struct MovingAiArgs {
     /// The `.scen` file.
     #[arg(long)]
     scen: PathBuf,
-    /// Planner to check (an exact one: astar or dijkstra).
+    /// Planner to check (see `antnav planners`). The exact ones (astar, dijkstra) must match
+    /// every optimum; a colony planner runs with seed 0 and its misses make the exit code 1.
     #[arg(long, default_value = "astar")]
     planner: String,
     /// Diagonal rule. MovingAI's optimal lengths assume no corner cutting.
@@ -75,7 +80,13 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
 
     let mut times_s = Vec::with_capacity(scenarios.len());
     let mut mismatches = Vec::new();
+    let progress = crate::progress::bar(
+        scenarios.len() as u64,
+        "scenarios",
+        scenarios.len() > 2000 || !registry::parameter_names(&args.planner)?.is_empty(),
+    );
     for (i, s) in scenarios.iter().enumerate() {
+        progress.inc(1);
         if (s.map_width, s.map_height) != (grid.width(), grid.height()) {
             bail!(
                 "{}: scenario {} is for a {}x{} map, but {} is {}x{}",
@@ -96,15 +107,16 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
         let ok = found
             .is_some_and(|l| (l - s.optimal_length).abs() <= tolerance(decimals, s.optimal_length));
         if !ok {
-            mismatches.push((i + 1, s.optimal_length, outcome.map(|o| o.length_m)));
+            mismatches.push((i + 1, s, outcome.map(|o| o.length_m)));
         }
     }
+    progress.finish_and_clear();
     times_s.sort_by(f64::total_cmp);
     let median_s = times_s[times_s.len() / 2];
     let total_s: f64 = times_s.iter().sum();
     let matched = scenarios.len() - mismatches.len();
     println!(
-        "{}: {} {}/{} matched ({}), median {:.3} ms/query, mean {:.3} ms/query",
+        "{}: {} {}/{} matched the optimum ({}), median {:.3} ms/query, mean {:.3} ms/query",
         args.scen.display(),
         args.planner,
         matched,
@@ -113,11 +125,22 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
         median_s * 1e3,
         total_s / scenarios.len() as f64 * 1e3
     );
-    for (line, optimal, found) in mismatches.iter().take(10) {
+    for (line, s, found) in mismatches.iter().take(10) {
+        // MovingAI x, y: column from the left, row from the top.
+        let xy = |c: antnav_grid::GridCoord| format!("({}, {})", c.x, grid.height() - 1 - c.y);
+        let what = format!(
+            "  scenario {line} (MovingAI {} -> {}): optimal {} m",
+            xy(s.start),
+            xy(s.goal),
+            s.optimal_length
+        );
         match found {
-            Ok(l) => println!("  scenario {line}: optimal {optimal}, found {l:.8}"),
-            Err(e) => println!("  scenario {line}: optimal {optimal}, planner failed: {e}"),
+            Ok(l) => println!("{what}, found {l:.8} m"),
+            Err(e) => println!("{what}, planner failed: {e}"),
         }
+    }
+    if mismatches.len() > 10 {
+        println!("  ... and {} more", mismatches.len() - 10);
     }
     Ok(if mismatches.is_empty() {
         ExitCode::SUCCESS

@@ -607,7 +607,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 None => println!("optimum: none (Dijkstra found no path)"),
             }
             if detail {
-                print_detail(args, &grid, &start, &goal, &records[0], &safety);
+                print_detail(args, kind, &grid, &start, &goal, &records[0], &safety);
             } else {
                 print_table(args, &summaries);
             }
@@ -813,6 +813,7 @@ fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
 /// figures with their units.
 fn print_detail(
     args: &PlanArgs,
+    kind: MapKind,
     grid: &OccupancyGrid,
     start: &Endpoint,
     goal: &Endpoint,
@@ -898,7 +899,7 @@ fn print_detail(
     }
     println!("compute time   {:.6} s", record.compute_time_s);
     println!("path cells     {}", o.path.len());
-    if small {
+    if small && !kind.is_metric() {
         let (w, h) = (grid.width(), grid.height());
         let cells: Vec<String> = o
             .path

@@ -237,13 +237,48 @@ pub fn map_plot(path: &Path, plot: &MapPlot<'_>) -> Result<(), PlotError> {
         .map_err(|x| e(format!("{x:?}")))?;
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_corner(&xr, &yr, plot.endpoints))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
         .map_err(|x| e(format!("{x:?}")))?;
     root.present().map_err(|x| e(format!("{x:?}")))?;
     Ok(())
+}
+
+/// The corner for the legend farthest from every start and goal (the lower left holds the
+/// scale bar), so the legend does not hide them.
+fn legend_corner(
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+    endpoints: &[(Xy, Xy)],
+) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (1.0, 1.0)),
+        (SeriesLabelPosition::UpperLeft, (0.0, 1.0)),
+        (SeriesLabelPosition::LowerRight, (1.0, 0.0)),
+    ];
+    let unit = |p: Xy| {
+        (
+            (p.0 - xr.start) / (xr.end - xr.start),
+            (p.1 - yr.start) / (yr.end - yr.start),
+        )
+    };
+    let nearest = |c: (f64, f64)| {
+        endpoints
+            .iter()
+            .flat_map(|(s, g)| [unit(*s), unit(*g)])
+            .map(|p| (p.0 - c.0).hypot(p.1 - c.1))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut best = (SeriesLabelPosition::UpperRight, f64::NEG_INFINITY);
+    for (pos, c) in corners {
+        let d = nearest(c);
+        if d > best.1 {
+            best = (pos, d);
+        }
+    }
+    best.0
 }
 
 /// A curve: legend label, colour index, points.
