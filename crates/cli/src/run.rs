@@ -179,6 +179,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     } else {
         None
     };
+    let spinner = crate::progress::spinner("planning, then driving in the simulator");
     let output = match recorder {
         None => antnav_scenario::run(&spec, &mut NoopRunObserver),
         Some(recorder) => {
@@ -196,7 +197,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             output
         }
     }
-    .with_context(|| format!("antnav run on {}", world_path.display()))?;
+    .with_context(|| format!("antnav run on {}", world_path.display()));
+    spinner.finish_and_clear();
+    let output = output?;
     match args.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
         Format::Text => print_text(&spec, &world_path, &output),
