@@ -11,22 +11,23 @@ use crate::{PlanError, Planner};
 const SEARCH_NAMES: &[&str] = &["astar", "dijkstra"];
 
 /// The names [`make_planner`] accepts, in the order reports list them: the exact searches,
-/// then the colony presets.
+/// then the colony presets, then the colony variants the paper compares with.
 pub fn planner_names() -> Vec<&'static str> {
     SEARCH_NAMES
         .iter()
         .chain(crate::aco::PRESET_NAMES)
+        .chain(crate::aco::VARIANT_NAMES)
         .copied()
         .collect()
 }
 
-/// The parameter names `planner` accepts in overrides: for a colony preset the keys of
+/// The parameter names `planner` accepts in overrides: for a colony preset or variant the keys of
 /// [`crate::aco::AcoConfig::set`], for the exact searches none. An unknown planner is
 /// `InvalidParameter { name: "planner", .. }` listing the known names.
 pub fn parameter_names(planner: &str) -> Result<&'static [&'static str], PlanError> {
     if SEARCH_NAMES.contains(&planner) {
         Ok(&[])
-    } else if crate::aco::PRESET_NAMES.contains(&planner) {
+    } else if is_colony(planner) {
         Ok(crate::aco::AcoConfig::PARAMETER_NAMES)
     } else {
         Err(unknown_planner(planner))
@@ -41,6 +42,11 @@ fn unknown_planner(name: &str) -> PlanError {
             planner_names().join(", ")
         ),
     }
+}
+
+/// True for the names of colony presets and variants.
+fn is_colony(name: &str) -> bool {
+    crate::aco::PRESET_NAMES.contains(&name) || crate::aco::VARIANT_NAMES.contains(&name)
 }
 
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
@@ -60,7 +66,7 @@ pub fn make_planner(
             reject_overrides(name, overrides)?;
             Ok(Box::new(Dijkstra::new()))
         }
-        preset if crate::aco::PRESET_NAMES.contains(&preset) => {
+        preset if is_colony(preset) => {
             Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
         other => Err(unknown_planner(other)),
@@ -76,7 +82,7 @@ pub fn make_planner_for(
     overrides: &[(String, String)],
     objective: &crate::metrics::MetricsConfig,
 ) -> Result<Box<dyn Planner>, PlanError> {
-    if crate::aco::PRESET_NAMES.contains(&name) {
+    if is_colony(name) {
         return Ok(Box::new(crate::aco::AcoPlanner::preset_for(
             name, overrides, objective,
         )?));
