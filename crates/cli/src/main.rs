@@ -36,7 +36,8 @@ enum Command {
     Planners,
     /// Check a planner against every scenario of a MovingAI `.scen` file.
     Movingai(movingai::MovingAiArgs),
-    /// Drive the simulated robot with a constant command and print the trajectory and energy.
+    /// Drive the simulated robot with a constant command or a script: end pose, contacts and
+    /// energy, with the 10 Hz trajectory in --format json and --csv (--svg draws it).
     Drive(drive::DriveArgs),
     /// Plan on a world, drive the plan with regulated pure pursuit in the simulator, and report
     /// planned versus executed with measured energy and R.

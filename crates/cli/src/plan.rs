@@ -421,6 +421,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         args.goal_cell,
         args.goal_movingai.as_deref(),
     )?;
+    if kind == MapKind::MovingAi {
+        for e in [&start, &goal] {
+            if let Given::World(_) = e.given {
+                eprintln!(
+                    "note: {} is a world point in m with y up (row 0 at the bottom); the x,y of a MovingAI .scen line count rows from the top: use --{}-movingai X,Y",
+                    e.typed, e.which
+                );
+            }
+        }
+    }
     let request = PlanRequest::new(&grid, start.cell, goal.cell).with_diagonal(args.diagonal);
     if let Err(e) = validate_request(&request) {
         eprintln!("error: {}: {e}", args.map.display());

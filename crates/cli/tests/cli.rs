@@ -282,6 +282,28 @@ fn echoed_positions_name_their_frame_and_show_metres() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["query"]["start"]["cell"], serde_json::json!([0, 0]));
     assert_eq!(v["query"]["goal"]["cell"], serde_json::json!([4, 0]));
+    // On a MovingAI map a world point gets a note pointing at the MovingAI form.
+    let mai = fixture(
+        "frames",
+        "tiny.map",
+        "type octile\nheight 3\nwidth 3\nmap\n...\n.@.\n...\n",
+    );
+    let o = plan(
+        mai.to_str().unwrap(),
+        &["--start", "0.5,2.5", "--goal-movingai", "2,2"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("note: --start 0.5,2.5 is a world point")
+            && stderr(&o).contains("--start-movingai"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        !stderr(&o).contains("--goal-movingai 2,2 is a world point"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
