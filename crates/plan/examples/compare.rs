@@ -14,7 +14,8 @@
 //! maps that play those roles.
 //!
 //! Arguments: planner names keep those planners; other words keep maps whose file name
-//! contains them. Colony presets run with their defaults (M = 50, K = 100); `ieaco-r` is scored
+//! contains them. `COMPARE_SET="planner:key=value,..."` overrides one planner's parameters
+//! (for ablations, e.g. `hga-aco:mutation-rate=0`). Colony presets run with their defaults (M = 50, K = 100); `ieaco-r` is scored
 //! with the pinned energy constants of the tests.
 
 #[path = "../tests/common/mod.rs"]
@@ -414,15 +415,28 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(10);
     let objective = common::pinned_objective();
+    // `COMPARE_SET="planner:key=value,..."`: overrides for one planner each.
+    let set = std::env::var("COMPARE_SET").unwrap_or_default();
+    let overrides_of = |name: &str| -> Vec<(String, String)> {
+        set.split(',')
+            .filter_map(|item| {
+                let (planner, kv) = item.trim().split_once(':')?;
+                let (k, v) = kv.split_once('=')?;
+                (planner == name).then(|| (k.to_string(), v.to_string()))
+            })
+            .collect()
+    };
     let built: Vec<(&str, Box<dyn Planner>)> = planners
         .iter()
-        .filter_map(|&name| match make_planner_for(name, &[], &objective) {
-            Ok(p) => Some((name, p)),
-            Err(e) => {
-                eprintln!("note: planner {name} not built: {e}");
-                None
-            }
-        })
+        .filter_map(
+            |&name| match make_planner_for(name, &overrides_of(name), &objective) {
+                Ok(p) => Some((name, p)),
+                Err(e) => {
+                    eprintln!("note: planner {name} not built: {e}");
+                    None
+                }
+            },
+        )
         .collect();
 
     println!("# Planner comparison ({seeds} seeds: 0..{seeds})\n");
