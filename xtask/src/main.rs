@@ -9,11 +9,15 @@
 //!   under `target/antnav/<suite>/shard-k-of-n/`).
 //! - `merge DIR... [--out DIR]`: joins shard outputs into one results set, report and plots
 //!   (default output: the first shard folder's parent).
+//! - `trapmaps [--out DIR] [--seeds A..B]`: the seeded trap maps (tuning and test sets) under
+//!   `target/trapmaps/` (see [`trapmaps`]).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{Context, Result, bail};
+
+mod trapmaps;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -22,9 +26,12 @@ fn main() -> Result<()> {
         Some("bench") => bench(&args[1..]),
         Some("suite") => suite(&args[1..]),
         Some("merge") => merge(&args[1..]),
-        Some(other) => bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge)"),
+        Some("trapmaps") => trapmaps::trapmaps(&project_root(), &args[1..]),
+        Some(other) => {
+            bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps)")
+        }
         None => bail!(
-            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR]>"
+            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B]>"
         ),
     }
 }
