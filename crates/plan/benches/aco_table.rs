@@ -14,7 +14,12 @@
 //! `# goal-cell:` header lines as in `worlds/sim1_traps_20x20.txt`, default cell 1 and cell
 //! w·h); a relative folder is taken from the repository root. Use it to run the table on your
 //! own maps, or on the held-out maps of `worlds/heldout` (`ACO_TABLE_MAPS=worlds/heldout`),
-//! drawn after the `ieaco-asrank` preset was chosen on the default maps.
+//! drawn after the `ieaco-asrank` preset was chosen on the default maps, or on the generated
+//! trap maps (`cargo xtask trapmaps`, then `ACO_TABLE_MAPS=target/trapmaps/tuning`).
+//!
+//! The table ends with one tally per preset: the map × rule cases where it reached the
+//! Dijkstra optimum in at least 9 of 10 seeds (scaled to the seed count), the optimum hits
+//! over all runs, and a compact `hits/seeds` list, one entry per case.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -167,6 +172,11 @@ fn main() {
                 .map(|(k, v)| (k.to_string(), v.to_string()))
         })
         .collect();
+    // Per preset: (case label, hits) for the tally.
+    let mut tally: Vec<(String, Vec<(String, usize)>)> = presets
+        .iter()
+        .map(|p| (p.to_string(), Vec::new()))
+        .collect();
     for case in maps() {
         if !map_words.is_empty() && !map_words.iter().any(|w| case.name.contains(w)) {
             continue;
@@ -203,10 +213,18 @@ fn main() {
                         (r, t.elapsed().as_secs_f64())
                     })
                     .collect();
-                println!(
-                    "{}",
-                    RunSummary::from_outcomes(preset, &results, optimum).row()
-                );
+                let summary = RunSummary::from_outcomes(preset, &results, optimum);
+                println!("{}", summary.row());
+                if let (Some(h), Some(t)) = (
+                    summary.optimum_hits,
+                    tally.iter_mut().find(|(p, _)| p == preset),
+                ) {
+                    let rule_tag = match rule {
+                        DiagonalRule::NoCornerCutting => "nc",
+                        DiagonalRule::CornerCutting => "cc",
+                    };
+                    t.1.push((format!("{} {rule_tag}", case.name), h));
+                }
                 if std::env::var_os("ACO_TABLE_SHOW").is_some()
                     && let Some((Ok(o), _)) = results.first()
                 {
@@ -220,5 +238,19 @@ fn main() {
                 }
             }
         }
+    }
+    // A case passes with at least 9 hits in 10 seeds (the same fraction for other counts).
+    let needed = (9 * seeds).div_ceil(10) as usize;
+    println!("\ntally ({seeds} seeds from {seed0}; a case passes with >= {needed} hits)");
+    for (preset, cases) in &tally {
+        let passed = cases.iter().filter(|(_, h)| *h >= needed).count();
+        let hits: usize = cases.iter().map(|(_, h)| h).sum();
+        println!(
+            "{preset}: {passed} of {} cases, {hits} of {} runs hit the optimum",
+            cases.len(),
+            cases.len() * seeds as usize
+        );
+        let list: Vec<String> = cases.iter().map(|(c, h)| format!("{c} {h}")).collect();
+        println!("  {}", list.join(", "));
     }
 }

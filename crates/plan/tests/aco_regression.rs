@@ -60,7 +60,7 @@ fn hashes(name: &str) -> Vec<u64> {
 fn outcomes_on_the_trap_map_are_pinned() {
     let got = hashes("sim1_traps_20x20.txt");
     println!("sim1 {got:#x?}");
-    let want: [u64; 16] = [
+    let want: [u64; 18] = [
         0x5d64bd6e860ebd0e,
         0x93a5cb2fb9264c23,
         0xa2e58ab60a61484e,
@@ -77,6 +77,8 @@ fn outcomes_on_the_trap_map_are_pinned() {
         0xfeebf47a3390f518,
         0xbad7ffbad08a5245,
         0x2eb6c2a6e6ff1dbc,
+        0xb199470c5fa3858d,
+        0x5d9ca654a2faf46d,
     ];
     assert_eq!(got, want);
 }
@@ -85,7 +87,7 @@ fn outcomes_on_the_trap_map_are_pinned() {
 fn outcomes_on_the_30x30_map_are_pinned() {
     let got = hashes("sim3_30x30.txt");
     println!("sim3 {got:#x?}");
-    let want: [u64; 16] = [
+    let want: [u64; 18] = [
         0xc42a03b25658324d,
         0x72017226e9665e0f,
         0x7e159c352a9e47f2,
@@ -102,6 +104,8 @@ fn outcomes_on_the_30x30_map_are_pinned() {
         0x1c867cf31adfb9f8,
         0x8b10d656842a7cf4,
         0x35ee393f5f25f19c,
+        0x99abbcd4fb8c4d81,
+        0xa16443ad9c69dbf0,
     ];
     assert_eq!(got, want);
 }

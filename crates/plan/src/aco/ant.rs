@@ -123,6 +123,9 @@ pub(crate) struct Transition<'a> {
     pub max_steps: u64,
     /// What the ant does at a dead end.
     pub dead_end: DeadEnd,
+    /// Eq. 13's δ2 from the current cell's distance to T (`delta-at = current`) instead of
+    /// the candidate's; set only with an adaptive δ rule.
+    pub delta_at_current: bool,
 }
 
 /// The result of one walk.
@@ -144,6 +147,18 @@ impl AntWalk {
     /// True when the ant reached T.
     pub fn succeeded(&self) -> bool {
         !self.cells.is_empty()
+    }
+
+    /// The walk of a finished path (`dirs[i]` the move out of `cells[i]`).
+    pub fn from_path(cells: Vec<u32>, dirs: Vec<u8>) -> Self {
+        let diagonal = dirs.iter().filter(|&&d| d & 1 == 1).count() as u32;
+        Self {
+            straight: dirs.len() as u32 - diagonal,
+            diagonal,
+            steps: dirs.len() as u64,
+            cells,
+            dirs,
+        }
     }
 
     /// Path length in cells (Eq. 18–19), counted on integers and multiplied once.
@@ -256,13 +271,15 @@ impl<'a> Transition<'a> {
             variants: eta.variant_table(),
             max_steps,
             dead_end: DeadEnd::Backtrack,
+            delta_at_current: false,
         }
     }
 
     /// `ln η` (Eq. 3 or Eq. 12–13) of a move onto `j` (diagonal or not, after a turn of
-    /// `class`·π/4). Never called with j = T.
+    /// `class`·π/4), with Eq. 13's δ2 set by the distance to T of `delta_cell` (j, or the
+    /// current cell under `delta-at = current`). Never called with j = T.
     #[inline]
-    fn ln_eta(&self, j: usize, diagonal: bool, class: usize) -> f64 {
+    fn ln_eta(&self, j: usize, diagonal: bool, class: usize, delta_cell: usize) -> f64 {
         let step = if diagonal {
             std::f64::consts::SQRT_2
         } else {
@@ -284,17 +301,17 @@ impl<'a> Transition<'a> {
                     _ => {
                         let d2 = match self.ln_eta_memo {
                             Some(memo) => {
-                                let slot = &memo.delta2[j];
+                                let slot = &memo.delta2[delta_cell];
                                 let cached = f64::from_bits(slot.load(Ordering::Relaxed));
                                 if cached.is_nan() {
-                                    let d2 = self.delta2(delta, d_jt);
+                                    let d2 = self.delta2(delta, self.topo.d_goal[delta_cell]);
                                     slot.store(d2.to_bits(), Ordering::Relaxed);
                                     d2
                                 } else {
                                     cached
                                 }
                             }
-                            None => self.delta2(delta, d_jt),
+                            None => self.delta2(delta, self.topo.d_goal[delta_cell]),
                         };
                         (1.0 - d2, d2)
                     }
@@ -325,19 +342,24 @@ impl<'a> Transition<'a> {
     /// The score `α ln τ + β ln η` of the move `cell → j` in `dir`, heuristic variant `v`.
     #[inline]
     fn score(&self, cell: usize, dir: usize, j: usize, v: usize) -> f64 {
+        if self.delta_at_current {
+            // η depends on (i, j): no per-j memo of ln η (the δ2 memo is per cell and stays).
+            let ln_eta = self.ln_eta(j, is_diagonal(dir), v >> 1, cell);
+            return self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta;
+        }
         let ln_eta = match self.ln_eta_memo {
             Some(memo) => {
                 let slot = &memo.bits[j * MAX_VARIANTS + v];
                 let cached = f64::from_bits(slot.load(Ordering::Relaxed));
                 if cached.is_nan() {
-                    let x = self.ln_eta(j, is_diagonal(dir), v >> 1);
+                    let x = self.ln_eta(j, is_diagonal(dir), v >> 1, j);
                     slot.store(x.to_bits(), Ordering::Relaxed);
                     x
                 } else {
                     cached
                 }
             }
-            None => self.ln_eta(j, is_diagonal(dir), v >> 1),
+            None => self.ln_eta(j, is_diagonal(dir), v >> 1, j),
         };
         self.alpha * self.field.ln_tau(cell * 8 + dir) + self.beta * ln_eta
     }

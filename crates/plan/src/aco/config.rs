@@ -65,6 +65,31 @@ pub enum DeltaRule {
     Fixed,
 }
 
+/// Where Eq. 13 measures the distance to T that sets δ2 (a reading choice).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DeltaAt {
+    /// `candidate`: `d_jT`, the distance of the candidate cell j, so δ1 and δ2 change from
+    /// one candidate to the next. The default (and what every preset has used).
+    #[default]
+    Candidate,
+    /// `current`: `d_iT`, the distance of the ant's current cell i, as Eq. 13 prints it
+    /// ("d_iT"): δ1 and δ2 are the same for every candidate of one step, and Eq. 12 then
+    /// weighs `d_ij` against `d_jT` with them. Only the adaptive δ rules read it.
+    Current,
+}
+
+/// Which paths the local search of `local-search-window` shortens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LocalSearchScope {
+    /// `ants`: every successful ant's path in every iteration, before the ranking and the
+    /// deposit (the ACO + local search hybrid). The default.
+    #[default]
+    Ants,
+    /// `final`: only the path the plan returns, after the last iteration: the colony runs
+    /// without it, so this measures what the local search adds on its own.
+    Final,
+}
+
 /// Which ants deposit pheromone (Eq. 4–5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DepositRule {
@@ -206,6 +231,9 @@ pub struct AcoConfig {
     pub delta1: f64,
     /// `delta2`: δ2 under the fixed rule. Table 5: 0.9.
     pub delta2: f64,
+    /// `delta-at`: whether Eq. 13's position factor uses the candidate's (`d_jT`) or the
+    /// current cell's (`d_iT`, as printed) distance to T.
+    pub delta_at: DeltaAt,
     /// `angle-weight`: the coefficient of θ_j in Eq. 12 (radians). The paper adds the angle
     /// unweighted: 1.
     pub angle_weight: f64,
@@ -252,6 +280,12 @@ pub struct AcoConfig {
     pub weight_cache: WeightCache,
     /// `dead-end`: what an ant does at a dead end (`backtrack`, the default, or `die`).
     pub dead_end: DeadEnd,
+    /// `local-search-window`: the ACO + local search hybrid (see the `local_search` module):
+    /// every successful ant's path is shortened exactly within windows of this many moves
+    /// before it is ranked and deposits. 0 (the default) is off.
+    pub local_search_window: usize,
+    /// `local-search-scope`: which paths the local search shortens (`ants` or `final`).
+    pub local_search_scope: LocalSearchScope,
 }
 
 impl Default for AcoConfig {
@@ -261,8 +295,8 @@ impl Default for AcoConfig {
 }
 
 /// The presets' names, in the order reports list them.
-/// The first seven are the paper's Table 2 ladder; `ieaco-asrank` is our variant (see
-/// [`AcoConfig::preset`]).
+/// The first seven are the paper's Table 2 ladder; `ieaco-asrank` and `ieaco-ls` are our
+/// variants (see [`AcoConfig::preset`]).
 pub const PRESET_NAMES: &[&str] = &[
     "aco",
     "aco-1",
@@ -272,6 +306,7 @@ pub const PRESET_NAMES: &[&str] = &[
     "ieaco",
     "ieaco-r",
     "ieaco-asrank",
+    "ieaco-ls",
 ];
 
 impl AcoConfig {
@@ -296,6 +331,7 @@ impl AcoConfig {
         "delta-rule",
         "delta1",
         "delta2",
+        "delta-at",
         "angle-weight",
         "dynamic-update",
         "dynamic-until",
@@ -315,6 +351,8 @@ impl AcoConfig {
         "max-steps",
         "weight-cache",
         "dead-end",
+        "local-search-window",
+        "local-search-scope",
     ];
 
     /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
@@ -340,6 +378,7 @@ impl AcoConfig {
             delta_rule: DeltaRule::AdaptiveExponent,
             delta1: 0.1,
             delta2: 0.9,
+            delta_at: DeltaAt::Candidate,
             angle_weight: 1.0,
             dynamic_update: false,
             dynamic_until: 0.8,
@@ -356,6 +395,8 @@ impl AcoConfig {
             max_steps: None,
             weight_cache: WeightCache::Auto,
             dead_end: DeadEnd::Backtrack,
+            local_search_window: 0,
+            local_search_scope: LocalSearchScope::Ants,
         }
     }
 
@@ -377,7 +418,17 @@ impl AcoConfig {
     /// trap-bound path; these three are what the `aco_table` bench found to lift IEACO
     /// towards the optimum. They were picked on the maps of that bench (about forty variants
     /// measured) and then checked on five maps drawn afterwards; README.md has the figures.
+    ///
+    /// `ieaco-ls` is `ieaco-asrank` with the local search of the `local_search` module on every
+    /// ant's path (`local-search-window = 8`, the ACO + local search hybrid of Dorigo & Stützle
+    /// 2004, Sec. 3.7.2): the window was chosen on the tuning seeds of `cargo xtask trapmaps`
+    /// (4, 8 and 16 measured), and the preset judged on the curated, held-out and test maps.
     pub fn preset(name: &str) -> Option<Self> {
+        if name == "ieaco-ls" {
+            let mut c = Self::preset("ieaco-asrank")?;
+            c.local_search_window = 8;
+            return Some(c);
+        }
         if name == "ieaco-asrank" {
             let mut c = Self::preset("ieaco")?;
             c.deposit = DepositRule::Rank;
@@ -456,6 +507,13 @@ impl AcoConfig {
             }
             "delta1" => self.delta1 = parse_f64("delta1", v)?,
             "delta2" => self.delta2 = parse_f64("delta2", v)?,
+            "delta-at" => {
+                self.delta_at = match v {
+                    "candidate" => DeltaAt::Candidate,
+                    "current" => DeltaAt::Current,
+                    _ => return Err(bad_choice("delta-at", v, "candidate, current")),
+                }
+            }
             "angle-weight" => self.angle_weight = parse_f64("angle-weight", v)?,
             "dynamic-update" => self.dynamic_update = parse_bool("dynamic-update", v)?,
             "dynamic-until" => self.dynamic_until = parse_f64("dynamic-until", v)?,
@@ -521,6 +579,16 @@ impl AcoConfig {
                     "table" => WeightCache::Table,
                     "on-demand" => WeightCache::OnDemand,
                     _ => return Err(bad_choice("weight-cache", v, "auto, table, on-demand")),
+                }
+            }
+            "local-search-window" => {
+                self.local_search_window = parse_count("local-search-window", v)?
+            }
+            "local-search-scope" => {
+                self.local_search_scope = match v {
+                    "ants" => LocalSearchScope::Ants,
+                    "final" => LocalSearchScope::Final,
+                    _ => return Err(bad_choice("local-search-scope", v, "ants, final")),
                 }
             }
             "dead-end" => {
@@ -762,7 +830,10 @@ mod tests {
         got.validate().unwrap();
         assert_eq!(got, want);
         assert_eq!((got.rank_width, got.delta1, got.delta2), (6, 0.1, 0.9));
-        assert_eq!(PRESET_NAMES.len(), 8);
+        let mut want_ls = got.clone();
+        want_ls.local_search_window = 8;
+        assert_eq!(AcoConfig::preset("ieaco-ls").unwrap(), want_ls);
+        assert_eq!(PRESET_NAMES.len(), 9);
         assert_eq!(AcoConfig::default(), AcoConfig::preset("ieaco").unwrap());
     }
 
@@ -806,6 +877,8 @@ mod tests {
             "delta-rule" => "fixed",
             "weight-cache" => "on-demand",
             "dead-end" => "die",
+            "delta-at" => "current",
+            "local-search-scope" => "final",
             "deposit" => "iteration-best",
             "tau-min-rule" => "p-best",
             "mmas-restart" => "branching",
@@ -818,7 +891,7 @@ mod tests {
             | "mmas"
             | "mmas-init-max"
             | "objective-ranking" => "false",
-            "ants" | "iterations" | "max-steps" | "rank-width" => "7",
+            "ants" | "iterations" | "max-steps" | "rank-width" | "local-search-window" => "7",
             "delta1" | "delta2" | "epsilon-peak" | "dynamic-until" => "0.5",
             "epsilon-centre" => "0.4",
             "alpha-offset" => "1.2",

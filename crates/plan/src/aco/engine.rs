@@ -10,7 +10,8 @@
 //! `deposit` option can restrict this to the iteration-best or best-so-far ant); the
 //! field evaporates with ρ(k) and takes the deposits (Eq. 4, with Eq. 14–15 when dynamic); with
 //! MMAS the field is clamped to the bounds of Eq. 17 computed from ρ(k) and the best length so
-//! far (Eq. 16). Ants that fail deposit nothing and are counted.
+//! far (Eq. 16). Ants that fail deposit nothing and are counted. With `local-search-window`,
+//! every successful ant's path is shortened (the `local_search` module) before the ranking.
 //!
 //! **Randomness.** The plan's seed gives one ChaCha8 key (`seed_from_u64`); ant m of iteration k
 //! uses that key with stream number `k << 32 | m` (ChaCha's 64-bit nonce), from word 0. Streams are independent
@@ -24,7 +25,10 @@ use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::ant::{AntScratch, AntWalk, EtaMemo, EtaModel, Transition};
-use super::config::{AcoConfig, DepositRule, MmasRestart, TauMinRule, WeightCache};
+use super::config::{
+    AcoConfig, DeltaAt, DeltaRule, DepositRule, LocalSearchScope, MmasRestart, TauMinRule,
+    WeightCache,
+};
 use super::pheromone::PheromoneField;
 use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds, tau_min_p_best};
 use super::stats::{convergence, iteration_stats};
@@ -142,7 +146,7 @@ pub(crate) fn run(
         {
             m.clear();
         }
-        let walks: Vec<AntWalk> = {
+        let mut walks: Vec<AntWalk> = {
             let mut transition = Transition::new(
                 &topo,
                 &field,
@@ -156,6 +160,9 @@ pub(crate) fn run(
                 memo.as_ref(),
             );
             transition.dead_end = config.dead_end;
+            transition.delta_at_current = config.multi_objective_heuristic
+                && config.delta_at == DeltaAt::Current
+                && config.delta_rule != DeltaRule::Fixed;
             (0..m)
                 .into_par_iter()
                 .map(|ant| {
@@ -171,6 +178,10 @@ pub(crate) fn run(
                 })
                 .collect()
         };
+
+        if config.local_search_window > 0 && config.local_search_scope == LocalSearchScope::Ants {
+            super::local_search::improve_all(&topo, &mut walks, config.local_search_window);
+        }
 
         // Sequential reduction in ant order.
         let mut lengths = Vec::with_capacity(m);
@@ -350,6 +361,17 @@ pub(crate) fn run(
             ants_failed,
         });
     };
+    let mut best = best;
+    if config.local_search_window > 0 && config.local_search_scope == LocalSearchScope::Final {
+        let mut walk = AntWalk::from_path(best.cells, best.dirs);
+        super::local_search::improve_all(
+            &topo,
+            std::slice::from_mut(&mut walk),
+            config.local_search_window,
+        );
+        best.length_cells = walk.length_cells();
+        best.cells = walk.cells;
+    }
     let path = to_coords(&topo, &best.cells);
     Ok(PlanOutcome {
         turns: count_turns(&path),

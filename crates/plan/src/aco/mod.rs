@@ -8,6 +8,8 @@
 //! - `ant`: one ant's walk (roulette of Eq. 2, ε-greedy of Eq. 8, heuristics of Eq. 3 and
 //!   12, tabu list, backtracking, step cap).
 //! - `pheromone`: the field on directed edges (Eq. 4–7, 16).
+//! - `local_search`: exact shortening of ant paths within a small window (the ACO + local
+//!   search hybrid, `local-search-window`).
 //! - `engine`: the colony loop, parallel over ants with one RNG stream per (seed,
 //!   iteration, ant).
 //!
@@ -19,13 +21,14 @@ pub mod schedule;
 
 mod ant;
 mod engine;
+mod local_search;
 mod pheromone;
 mod stats;
 mod topology;
 
 pub use config::{
-    AcoConfig, BaseHeuristic, DeadEnd, DeltaRule, DepositRule, MmasRestart, PRESET_NAMES,
-    TauMinRule, TurnAngle, WeightCache,
+    AcoConfig, BaseHeuristic, DeadEnd, DeltaAt, DeltaRule, DepositRule, LocalSearchScope,
+    MmasRestart, PRESET_NAMES, TauMinRule, TurnAngle, WeightCache,
 };
 
 use crate::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};
