@@ -309,3 +309,43 @@ fn the_optional_update_rules_are_wired_and_thread_independent() {
         assert!(one.length_m >= optimum - 1e-9, "{extra:?}");
     }
 }
+
+/// The local search of `local-search-window` applied to the returned path only
+/// (`local-search-scope = final`) never lengthens it, shortens the `aco` colony's path in most
+/// seeds, and gives a simple path of neighbouring cells; with it on every ant (`ieaco-ls`) the
+/// outcome is the same with one and two threads.
+#[test]
+fn local_search_shortens_paths_and_stays_deterministic() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    let plain = small("aco", &[]);
+    let final_only = small(
+        "aco",
+        &[
+            ("local-search-window", "8"),
+            ("local-search-scope", "final"),
+        ],
+    );
+    let mut shorter = 0;
+    for seed in 0..6 {
+        let a = plain.plan(&request, seed, &mut NoopObserver).unwrap();
+        let b = final_only.plan(&request, seed, &mut NoopObserver).unwrap();
+        assert!(b.length_m <= a.length_m + 1e-9, "seed {seed}");
+        assert!((path_length_m(&b.path, 1.0) - b.length_m).abs() < 1e-9);
+        let mut cells = b.path.clone();
+        cells.sort_by_key(|c| (c.x, c.y));
+        cells.dedup();
+        assert_eq!(cells.len(), b.path.len(), "seed {seed}: a cell repeats");
+        for p in b.path.windows(2) {
+            let (dx, dy) = (p[0].x.abs_diff(p[1].x), p[0].y.abs_diff(p[1].y));
+            assert!(dx <= 1 && dy <= 1 && dx + dy > 0, "seed {seed}: {p:?}");
+        }
+        shorter += usize::from(b.length_m < a.length_m - 1e-9);
+    }
+    assert!(shorter >= 3, "shorter in {shorter} of 6 seeds");
+    let ls = small("ieaco-ls", &[]);
+    let one = in_pool(1, || ls.plan(&request, 3, &mut NoopObserver).unwrap());
+    let two = in_pool(2, || ls.plan(&request, 3, &mut NoopObserver).unwrap());
+    assert_eq!(format!("{one:?}"), format!("{two:?}"));
+}
