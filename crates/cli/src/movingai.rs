@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use antnav_grid::DiagonalRule;
-use antnav_grid::io::movingai;
+use antnav_grid::io::movingai::{self, length_tolerance};
 use antnav_plan::{NoopObserver, PlanRequest, registry};
 use anyhow::{Context, Result, bail};
 
@@ -29,22 +29,6 @@ pub struct MovingAiArgs {
     limit: Option<usize>,
 }
 
-/// The absolute tolerance for an optimum `optimal` from a file whose lines print at most
-/// `file_decimals` digits after the point.
-///
-/// Files that print two decimals get 0.005. The others print either many fixed decimals or six
-/// significant digits, C's `%g` (`3.41421`, `102.426`). The generator of the `%g` files sometimes
-/// truncates rather than rounds at the sixth digit (`294.764` for 294.76450199), so the tolerance
-/// is one unit of the sixth significant digit, and never tighter than 1e-4.
-pub fn tolerance(file_decimals: usize, optimal: f64) -> f64 {
-    if file_decimals <= 2 {
-        return 0.005;
-    }
-    let magnitude = optimal.abs().max(1.0).log10().floor() as i32;
-    let sixth_digit = 10f64.powi(magnitude - 5);
-    (sixth_digit * (1.0 + 1e-9)).max(1e-4)
-}
-
 /// Runs `antnav movingai`. Exit 0 when every scenario matches, 1 otherwise.
 pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
     let mut scenarios = movingai::read_scen(&args.scen)?;
@@ -65,13 +49,7 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
     let grid = movingai::read_map(&map_path)
         .with_context(|| format!("loading the map for {}", args.scen.display()))?;
     let planner = registry::make_planner(&args.planner, &[])?;
-    // A file prints every optimum to the same precision, but drops trailing zeros on some lines;
-    // the most digits seen on any line is the file's precision.
-    let decimals = scenarios
-        .iter()
-        .map(|s| s.optimal_decimals)
-        .max()
-        .unwrap_or(0);
+    let decimals = movingai::file_decimals(&scenarios);
 
     let mut times_s = Vec::with_capacity(scenarios.len());
     let mut mismatches = Vec::new();
@@ -93,8 +71,9 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
         let outcome = planner.plan(&request, 0, &mut NoopObserver);
         times_s.push(t0.elapsed().as_secs_f64());
         let found = outcome.as_ref().map(|o| o.length_m).ok();
-        let ok = found
-            .is_some_and(|l| (l - s.optimal_length).abs() <= tolerance(decimals, s.optimal_length));
+        let ok = found.is_some_and(|l| {
+            (l - s.optimal_length).abs() <= length_tolerance(decimals, s.optimal_length)
+        });
         if !ok {
             mismatches.push((i + 1, s.optimal_length, outcome.map(|o| o.length_m)));
         }
@@ -124,21 +103,4 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::tolerance;
-
-    #[test]
-    fn tolerance_follows_the_printed_precision() {
-        assert_eq!(tolerance(2, 102.43), 0.005);
-        // `%g` files: 102.426 is printed to the 0.001 digit, 3.41421 to the 0.00001 digit.
-        assert!((tolerance(5, 102.426) - 0.001).abs() < 1e-9);
-        assert!((294.76450199f64 - 294.764).abs() <= tolerance(5, 294.764));
-        assert!((294.766f64 - 294.764).abs() > tolerance(5, 294.764));
-        assert!((tolerance(5, 3.41421) - 1e-4).abs() < 1e-12);
-        assert!((tolerance(8, 31.3137085) - 1e-4).abs() < 1e-12);
-        assert!((tolerance(5, 1002.43) - 0.01).abs() < 1e-8);
-    }
 }

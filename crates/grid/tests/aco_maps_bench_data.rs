@@ -1,15 +1,15 @@
 //! The ACO matrices in `../shared/bench-data/aco-maps` parse in both their forms (MATLAB
 //! `G=[...]` and derived 0/1 rows) to the same 20x20 grids with the obstacle counts of
-//! SOURCES.md. Skips (passes with a note) when the folder is absent.
+//! SOURCES.md. Needs the folder: the test is ignored by default and fails when run without it
+//! (`cargo test -p antnav-grid --test aco_maps_bench_data -- --include-ignored`; `.ci/run` does).
 
 use antnav_grid::io::matrix::{read_matrix, write_matrix};
 use antnav_grid::{CellState, GridCoord};
 
 #[test]
+#[ignore = "needs ../shared/bench-data/aco-maps (run with --include-ignored)"]
 fn both_forms_parse_to_the_same_grids_with_the_documented_obstacle_counts() {
-    let Some(dir) = antnav_testdata::bench_data("aco-maps", "ACO map checks") else {
-        return;
-    };
+    let dir = antnav_testdata::require_bench_data("aco-maps");
     // Obstacle counts from SOURCES.md.
     let cases = [
         ("aco20_xuedidi_yiqun2_G", 118),

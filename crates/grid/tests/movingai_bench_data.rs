@@ -1,14 +1,15 @@
 //! Every MovingAI map and scenario file in `../shared/bench-data/movingai` parses, and every
-//! scenario's start and goal are free cells of its map. Skips (passes with a note) when the
-//! folder is absent.
+//! scenario's start and goal are free cells of its map. Needs the folder: the tests are ignored
+//! by default and fail when run without it (`cargo test -p antnav-grid --test
+//! movingai_bench_data -- --include-ignored`; `.ci/run` does).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use antnav_grid::io::movingai::{read_map, read_scen};
 
-fn bench_dir() -> Option<PathBuf> {
-    antnav_testdata::bench_data("movingai", "MovingAI checks")
+fn bench_dir() -> PathBuf {
+    antnav_testdata::require_bench_data("movingai")
 }
 
 fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
@@ -16,8 +17,9 @@ fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
 }
 
 #[test]
+#[ignore = "needs ../shared/bench-data/movingai (run with --include-ignored)"]
 fn every_map_and_scenario_parses_and_scenarios_sit_on_free_cells() {
-    let Some(dir) = bench_dir() else { return };
+    let dir = bench_dir();
     let mut maps = HashMap::new();
     for path in files_with(&dir, "map") {
         let grid = read_map(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -62,8 +64,9 @@ fn every_map_and_scenario_parses_and_scenarios_sit_on_free_cells() {
 }
 
 #[test]
+#[ignore = "needs ../shared/bench-data/movingai (run with --include-ignored)"]
 fn decimals_of_the_two_scenario_styles() {
-    let Some(dir) = bench_dir() else { return };
+    let dir = bench_dir();
     let ar = read_scen(&dir.join("AR0011SR.map.scen")).unwrap();
     assert_eq!(ar[0].optimal_length, 244.95);
     assert_eq!(ar[0].optimal_decimals, 2);

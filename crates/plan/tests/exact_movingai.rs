@@ -1,60 +1,40 @@
 //! A* and Dijkstra match the published optimal lengths of MovingAI scenarios (no corner
 //! cutting): the first 30 scenarios and the last (among the longest) of every `.scen` in
-//! `../shared/bench-data/movingai`, within [`tolerance`]. Skips (passes with a note) when the
-//! folder is absent. The full check of every scenario is `antnav movingai` in release mode.
+//! `../shared/bench-data/movingai`, within `antnav_grid::io::movingai::length_tolerance` (the
+//! definition `antnav movingai` uses). Needs the folder: the test is ignored by default and
+//! fails when run without it (`cargo test -p antnav-plan --test exact_movingai --
+//! --include-ignored`; `.ci/run` does). The full check of every scenario is `antnav movingai`
+//! in release mode.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use antnav_grid::io::movingai::{read_map, read_scen};
+use antnav_grid::io::movingai::{file_decimals, length_tolerance, read_map, read_scen};
 use antnav_grid::{DiagonalRule, OccupancyGrid};
 use antnav_plan::{AStar, Dijkstra, NoopObserver, PlanRequest, Planner};
 
 const FIRST: usize = 30;
 const LAST: usize = 1;
 
-fn bench_dir() -> Option<PathBuf> {
-    antnav_testdata::bench_data("movingai", "MovingAI optimality checks")
+fn bench_dir() -> PathBuf {
+    antnav_testdata::require_bench_data("movingai")
 }
 
 fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
     antnav_testdata::files_with(dir, ext).expect("bench folder readable")
 }
 
-/// How far a found length may be from the printed optimum: 1e-4, or 0.005 where the file
-/// prints two decimals, and never less than one unit in the sixth significant digit. Many
-/// `.scen` files print lengths with C's `%g` (six significant digits), so a length above 100 is
-/// known only to the 0.001 digit: `8room_000.map.scen` line 1940 prints 776.784 for
-/// 460 + 224·√2 = 776.78384, 1.6e-4 away; and their generator sometimes truncates the sixth
-/// digit rather than rounding it (294.764 for 294.76450), hence a whole unit, not a half.
-fn tolerance(optimal: f64, decimals: usize) -> f64 {
-    let sixth_digit = if optimal > 0.0 {
-        10f64.powi(optimal.log10().floor() as i32 - 5)
-    } else {
-        0.0
-    };
-    let printed = if decimals == 2 { 0.005 } else { 0.0 };
-    1e-4f64.max(sixth_digit).max(printed) * (1.0 + 1e-9)
-}
-
 #[test]
-fn tolerance_follows_the_printed_precision() {
-    assert_eq!(tolerance(5.65685, 5), 1e-4 * (1.0 + 1e-9));
-    assert_eq!(tolerance(31.3137085, 8), 1e-4 * (1.0 + 1e-9));
-    assert_eq!(tolerance(12.34, 2), 0.005 * (1.0 + 1e-9));
-    assert!((tolerance(776.784, 3) - 1e-3).abs() < 1e-12);
-    assert!((294.76450199f64 - 294.764).abs() <= tolerance(294.764, 3));
-}
-
-#[test]
+#[ignore = "needs ../shared/bench-data/movingai (run with --include-ignored)"]
 fn astar_and_dijkstra_match_movingai_optimal_lengths() {
-    let Some(dir) = bench_dir() else { return };
+    let dir = bench_dir();
     let mut maps: HashMap<String, OccupancyGrid> = HashMap::new();
     let (astar, dijkstra) = (AStar::new(), Dijkstra::new());
     let mut checked = 0;
     for scen_path in files_with(&dir, "scen") {
         let scenarios = read_scen(&scen_path).unwrap_or_else(|e| panic!("{e}"));
         let n = scenarios.len();
+        let decimals = file_decimals(&scenarios);
         let picked = scenarios
             .iter()
             .enumerate()
@@ -68,7 +48,7 @@ fn astar_and_dijkstra_match_movingai_optimal_lengths() {
             let grid = &maps[&name];
             let request = PlanRequest::new(grid, s.start, s.goal)
                 .with_diagonal(DiagonalRule::NoCornerCutting);
-            let tolerance = tolerance(s.optimal_length, s.optimal_decimals);
+            let tolerance = length_tolerance(decimals, s.optimal_length);
             for planner in [&astar as &dyn Planner, &dijkstra] {
                 let out = planner
                     .plan(&request, 0, &mut NoopObserver)

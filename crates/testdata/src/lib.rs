@@ -1,10 +1,15 @@
 //! Where antnav's tests and benchmarks find their data: the repository's own files
 //! (`worlds/`, `robots/`) and the optional reference data of `../shared/bench-data` beside the
-//! repository (MovingAI maps and scenarios, the classic ACO maps).
+//! repository (MovingAI maps and scenarios, the classic ACO maps), or of the folder named by
+//! `ANTNAV_BENCH_DATA`.
 //!
-//! Tests and benchmarks that read `../shared` must still pass without it: [`bench_data`]
-//! returns `None` and prints a note naming the missing folder, and the caller skips. This
-//! crate is a dev-dependency only; no library reads files through it.
+//! The suite must be complete without `../shared`, and must never pass a check it did not make:
+//! tests that need the data are `#[ignore = "needs ../shared/bench-data/..."]`, so `cargo test`
+//! lists them as ignored, and take their folder from [`require_bench_data`], which fails when
+//! it is absent (run them with `cargo test -- --include-ignored`). Benchmarks use
+//! [`bench_data`], which returns `None` after a note, unless `ANTNAV_REQUIRE_BENCH_DATA=1`
+//! (set by `.ci/run`) makes absence a failure there too. This crate is a dev-dependency only;
+//! no library reads files through it.
 
 use std::path::{Path, PathBuf};
 
@@ -18,15 +23,64 @@ pub fn repo_file(relative: &str) -> PathBuf {
     repo_root().join(relative)
 }
 
-/// The folder `../shared/bench-data/<sub>` beside the repository, or `None` after printing
-/// a note (to stderr) when it is absent, for `what` (the checks that are skipped).
-pub fn bench_data(sub: &str, what: &str) -> Option<PathBuf> {
-    let dir = repo_root().join("../shared/bench-data").join(sub);
+/// The environment variable naming the bench-data folder (default `../shared/bench-data`
+/// beside the repository).
+pub const BENCH_DATA_ENV: &str = "ANTNAV_BENCH_DATA";
+
+/// The environment variable that, set to `1`, makes absent bench data a failure everywhere.
+pub const REQUIRE_ENV: &str = "ANTNAV_REQUIRE_BENCH_DATA";
+
+/// The bench-data folder: `$ANTNAV_BENCH_DATA` when set, else `../shared/bench-data`.
+pub fn bench_data_root() -> PathBuf {
+    match std::env::var_os(BENCH_DATA_ENV) {
+        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
+        _ => repo_root().join("../shared/bench-data"),
+    }
+}
+
+/// Whether `ANTNAV_REQUIRE_BENCH_DATA=1`.
+pub fn bench_data_required() -> bool {
+    std::env::var(REQUIRE_ENV).is_ok_and(|v| v.trim() == "1")
+}
+
+/// Where `<root>/<sub>` is, or why it is not usable.
+fn locate(sub: &str) -> Result<PathBuf, String> {
+    let dir = bench_data_root().join(sub);
     if dir.is_dir() {
-        Some(dir)
+        Ok(dir)
     } else {
-        eprintln!("note: {} absent; {what} skipped", dir.display());
-        None
+        Err(format!(
+            "{} absent (set {BENCH_DATA_ENV} to the bench-data folder)",
+            dir.display()
+        ))
+    }
+}
+
+/// The folder `<bench data>/<sub>` for a benchmark, or `None` after printing a note (to
+/// stderr) when it is absent, for `what` (the checks that are skipped).
+///
+/// # Panics
+/// When the folder is absent and `ANTNAV_REQUIRE_BENCH_DATA=1`.
+pub fn bench_data(sub: &str, what: &str) -> Option<PathBuf> {
+    match locate(sub) {
+        Ok(dir) => Some(dir),
+        Err(why) if bench_data_required() => panic!("{why}; {REQUIRE_ENV}=1 requires it"),
+        Err(why) => {
+            eprintln!("note: {why}; {what} skipped");
+            None
+        }
+    }
+}
+
+/// The folder `<bench data>/<sub>` for a test marked `#[ignore = "needs ..."]`.
+///
+/// # Panics
+/// Always when the folder is absent: such a test runs only when asked for
+/// (`--include-ignored`), and a check that was asked for and not made must not pass.
+pub fn require_bench_data(sub: &str) -> PathBuf {
+    match locate(sub) {
+        Ok(dir) => dir,
+        Err(why) => panic!("{why}: this test needs it"),
     }
 }
 
@@ -63,7 +117,14 @@ mod tests {
     }
 
     #[test]
-    fn a_missing_bench_folder_is_none() {
-        assert_eq!(bench_data("no-such-folder", "nothing"), None);
+    fn a_missing_bench_folder_is_none_or_a_failure_when_required() {
+        if bench_data_required() {
+            let r = std::panic::catch_unwind(|| bench_data("no-such-folder", "nothing"));
+            assert!(r.is_err());
+        } else {
+            assert_eq!(bench_data("no-such-folder", "nothing"), None);
+        }
+        let r = std::panic::catch_unwind(|| require_bench_data("no-such-folder"));
+        assert!(r.is_err(), "a test that needs absent data must fail");
     }
 }

@@ -196,6 +196,39 @@ impl MovingAiScenario {
     }
 }
 
+/// The precision of a scenario file: the most digits printed after the point on any of its
+/// lines (a file prints every optimum alike but drops trailing zeros on some lines).
+pub fn file_decimals(scenarios: &[MovingAiScenario]) -> usize {
+    scenarios
+        .iter()
+        .map(|s| s.optimal_decimals)
+        .max()
+        .unwrap_or(0)
+}
+
+/// How far a computed length may be from an optimum `optimal` printed by a file of precision
+/// `file_decimals` ([`file_decimals`]) and still match it: the largest of
+/// - half a unit of the last printed decimal, for files printing two decimals or fewer (fixed
+///   point, rounded: `244.95`);
+/// - one unit of the sixth significant digit: many files print C's `%g` (six significant
+///   digits: `3.41421`, `776.784` for 460 + 224·√2 = 776.78384), and their generator sometimes
+///   truncates the sixth digit rather than rounding it (`294.764` for 294.76450199), hence a
+///   whole unit, not a half;
+/// - 1e-4,
+///
+/// times (1 + 1e-9) so a difference of exactly one unit matches. `antnav movingai`, `cargo
+/// xtask movingai` and the tests use this one definition.
+pub fn length_tolerance(file_decimals: usize, optimal: f64) -> f64 {
+    let fixed_point = if file_decimals <= 2 {
+        0.5 * 10f64.powi(-(file_decimals as i32))
+    } else {
+        0.0
+    };
+    let magnitude = optimal.abs().max(1.0).log10().floor() as i32;
+    let sixth_digit = 10f64.powi(magnitude - 5);
+    fixed_point.max(sixth_digit).max(1e-4) * (1.0 + 1e-9)
+}
+
 /// Parses the text of a MovingAI `.scen`; `source` names it in errors. Seven-field version-0
 /// lines are rejected (they carry no map size); use [`parse_scen_with_map_size`] for those.
 pub fn parse_scen(text: &str, source: &str) -> Result<Vec<MovingAiScenario>, MapError> {
@@ -415,6 +448,37 @@ fn positive_int(src: Src<'_>, line: usize, field: &str, value: &str) -> Result<u
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn length_tolerance_follows_the_printed_precision() {
+        // Two-decimal files: half a unit of the second decimal, up to 99,999.99.
+        assert_eq!(length_tolerance(2, 244.95), 0.005 * (1.0 + 1e-9));
+        assert_eq!(length_tolerance(2, 1002.43), 0.01 * (1.0 + 1e-9));
+        // Whole-number files: half a unit, also for lengths of 1000 and more.
+        assert_eq!(length_tolerance(0, 12.0), 0.5 * (1.0 + 1e-9));
+        assert_eq!(length_tolerance(0, 1500.0), 0.5 * (1.0 + 1e-9));
+        assert_eq!(length_tolerance(0, 123_456.0), 1.0 * (1.0 + 1e-9));
+        // `%g` files: one unit of the sixth significant digit, never below 1e-4.
+        assert_eq!(length_tolerance(5, 5.65685), 1e-4 * (1.0 + 1e-9));
+        assert_eq!(length_tolerance(8, 31.3137085), 1e-4 * (1.0 + 1e-9));
+        assert!((length_tolerance(5, 102.426) - 1e-3).abs() < 1e-10);
+        assert!((length_tolerance(3, 776.784) - 1e-3).abs() < 1e-10);
+        assert!((length_tolerance(5, 1002.43) - 1e-2).abs() < 1e-10);
+        // The truncated sixth digit matches; two units off does not.
+        assert!((294.76450199f64 - 294.764).abs() <= length_tolerance(5, 294.764));
+        assert!((294.766f64 - 294.764).abs() > length_tolerance(5, 294.764));
+        assert!((776.78384f64 - 776.784).abs() <= length_tolerance(5, 776.784));
+    }
+
+    #[test]
+    fn file_decimals_is_the_most_printed_on_any_line() {
+        let text = "version 1\n0 m.map 4 4 0 0 1 0 1\n0 m.map 4 4 0 0 1 1 1.41421\n\
+                    0 m.map 4 4 0 0 2 0 2.0\n";
+        let s = parse_scen(text, "t.scen").unwrap();
+        assert_eq!(file_decimals(&s), 5);
+        assert_eq!(file_decimals(&s[..1]), 0);
+        assert_eq!(file_decimals(&[]), 0);
+    }
+
     use super::*;
 
     /// Parses `input` as a map and compares the result, or the error message, with `expected`:
