@@ -9,6 +9,9 @@
 //!   under `target/antnav/<suite>/shard-k-of-n/`).
 //! - `merge DIR... [--out DIR]`: joins shard outputs into one results set, report and plots
 //!   (default output: the first shard folder's parent).
+//! - `fuzz [--inputs N] [--seed S] [--reader NAME,...]`: the seeded fuzzing of every file reader
+//!   (`crates/fuzz`, release build), 100,000 inputs per reader by default; fails on any panic,
+//!   slow input or input over the memory bound, and saves those under `target/fuzz-failures/`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -22,11 +25,34 @@ fn main() -> Result<()> {
         Some("bench") => bench(&args[1..]),
         Some("suite") => suite(&args[1..]),
         Some("merge") => merge(&args[1..]),
-        Some(other) => bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge)"),
+        Some("fuzz") => fuzz(&args[1..]),
+        Some(other) => {
+            bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge, fuzz)")
+        }
         None => bail!(
-            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR]>"
+            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | fuzz [--inputs N]>"
         ),
     }
+}
+
+/// `antnav-fuzz` in release with the given flags; the failing inputs go under the target folder.
+fn fuzz(flags: &[String]) -> Result<()> {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| project_root().join("target"));
+    let mut cmd = cargo();
+    cmd.args([
+        "run",
+        "--release",
+        "--quiet",
+        "--package",
+        "antnav-fuzz",
+        "--",
+    ])
+    .arg("--save")
+    .arg(target.join("fuzz-failures"))
+    .args(flags);
+    run(&mut cmd)
 }
 
 fn project_root() -> PathBuf {

@@ -108,7 +108,10 @@ pub fn parse_map(text: &str, source: &str) -> Result<OccupancyGrid, MapError> {
     let cell_count = width
         .checked_mul(height)
         .ok_or_else(|| src.syntax(line, format!("map size {width}x{height} is too large")))?;
-    let mut cells = Vec::with_capacity(cell_count);
+    // Every cell takes a byte of the text, so no more are reserved than the file can hold,
+    // whatever its header claims (a header of 10^9 cells over a short file is an error below,
+    // not an allocation).
+    let mut cells = Vec::with_capacity(cell_count.min(text.len()));
     let mut rows = 0;
     let mut last = line;
     for (line, l) in lines.by_ref() {

@@ -458,7 +458,9 @@ pub fn parse_pgm(bytes: &[u8], source: &str) -> Result<PgmImage, MapError> {
         }
         pixels
     } else {
-        let mut pixels = Vec::with_capacity(count);
+        // Every value takes at least two bytes of the text (a digit and a separator), so no
+        // more are reserved than the file can hold, whatever its header claims.
+        let mut pixels = Vec::with_capacity(count.min(bytes.len() / 2 + 1));
         while let Some((line, v)) = r.next_number()? {
             if pixels.len() == count {
                 return Err(src.syntax(
