@@ -30,8 +30,9 @@ struct Args {
     /// Only these readers (comma-separated names); default all.
     #[arg(long, value_delimiter = ',')]
     reader: Vec<String>,
-    /// An input slower than this fails, ms.
-    #[arg(long, default_value_t = 1000)]
+    /// An input slower than this fails, ms (the slowest of 10^6 inputs took 0.57 s on a
+    /// loaded 2-core machine: a URDF).
+    #[arg(long, default_value_t = 2000)]
     time_limit_ms: u64,
     /// A reader that has not returned after this ends the run, s.
     #[arg(long, default_value_t = 20)]
