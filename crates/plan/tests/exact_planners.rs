@@ -3,7 +3,7 @@
 use std::sync::atomic::AtomicBool;
 
 use antnav_grid::CellState::{self, Free as F, Occupied as O, Unknown as U};
-use antnav_grid::{DiagonalRule, GridCoord, MOVES, OccupancyGrid};
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
 use antnav_plan::metrics::{count_turns, path_length_m};
 use antnav_plan::search::{GridSearch, octile_distance_cells};
 use antnav_plan::{
@@ -29,28 +29,100 @@ fn plan(
     planner.plan(&request, 0, &mut NoopObserver)
 }
 
-/// Shortest distances (cells) from `start` to every cell by Bellman–Ford over the grid's own
-/// `can_step`: relax every edge until nothing changes. `INFINITY` when unreachable.
+/// The eight moves and their lengths (cells), written here again rather than taken from the
+/// grid crate, so the oracle below shares no move rule with the planners it checks.
+const ORACLE_MOVES: [(i64, i64, f64); 8] = [
+    (1, 0, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (0, 1, 1.0),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (-1, 0, 1.0),
+    (-1, -1, std::f64::consts::SQRT_2),
+    (0, -1, 1.0),
+    (1, -1, std::f64::consts::SQRT_2),
+];
+
+/// Whether (x, y) is inside `grid` and free, from the cell states alone.
+fn free_at(grid: &OccupancyGrid, x: i64, y: i64) -> bool {
+    x >= 0
+        && y >= 0
+        && (x as usize) < grid.width()
+        && (y as usize) < grid.height()
+        && grid.get(c(x as usize, y as usize)) == CellState::Free
+}
+
+/// The move rule, written again from its definition: a step needs a free target; a diagonal
+/// without corner cutting also needs both orthogonal cells beside it free.
+fn oracle_step(
+    grid: &OccupancyGrid,
+    from: GridCoord,
+    dx: i64,
+    dy: i64,
+    rule: DiagonalRule,
+) -> bool {
+    let (x, y) = (from.x as i64, from.y as i64);
+    let target = free_at(grid, x + dx, y + dy);
+    let diagonal = dx != 0 && dy != 0;
+    match rule {
+        DiagonalRule::NoCornerCutting if diagonal => {
+            target && free_at(grid, x + dx, y) && free_at(grid, x, y + dy)
+        }
+        _ => target,
+    }
+}
+
+#[test]
+fn the_oracle_move_rule_is_the_documented_one() {
+    // Top-left first: (0,1) free, (1,1) occupied, (0,0) free, (1,0) free.
+    let g = grid_from(2, &[F, O, F, F]);
+    // (0,0) -> (1,1): target occupied.
+    assert!(!oracle_step(&g, c(0, 0), 1, 1, DiagonalRule::CornerCutting));
+    // (1,0) -> (0,1): corner (0,0) free, corner (1,1) occupied.
+    assert!(oracle_step(&g, c(1, 0), -1, 1, DiagonalRule::CornerCutting));
+    assert!(!oracle_step(
+        &g,
+        c(1, 0),
+        -1,
+        1,
+        DiagonalRule::NoCornerCutting
+    ));
+    // Off the grid.
+    assert!(!oracle_step(
+        &g,
+        c(0, 0),
+        -1,
+        0,
+        DiagonalRule::CornerCutting
+    ));
+    assert!(oracle_step(
+        &g,
+        c(0, 0),
+        0,
+        1,
+        DiagonalRule::NoCornerCutting
+    ));
+}
+
+/// Shortest distances (cells) from `start` to every cell by Bellman–Ford over [`oracle_step`]:
+/// relax every edge until nothing changes. `INFINITY` when unreachable.
 fn bellman_ford(grid: &OccupancyGrid, start: GridCoord, rule: DiagonalRule) -> Vec<f64> {
     let mut dist = vec![f64::INFINITY; grid.len()];
-    dist[grid.index(start)] = 0.0;
+    dist[start.y * grid.width() + start.x] = 0.0;
     loop {
         let mut changed = false;
-        for i in 0..grid.len() {
-            let from = grid.coord(i);
-            if !grid.is_free(from) || dist[i].is_infinite() {
-                continue;
-            }
-            for m in MOVES {
-                if grid.can_step(from, m, rule) {
-                    let to = c(
-                        (from.x as i64 + m.dx) as usize,
-                        (from.y as i64 + m.dy) as usize,
-                    );
-                    let j = grid.index(to);
-                    if dist[i] + m.length_cells < dist[j] - 1e-12 {
-                        dist[j] = dist[i] + m.length_cells;
-                        changed = true;
+        for y in 0..grid.height() {
+            for x in 0..grid.width() {
+                let i = y * grid.width() + x;
+                if !free_at(grid, x as i64, y as i64) || dist[i].is_infinite() {
+                    continue;
+                }
+                for (dx, dy, len) in ORACLE_MOVES {
+                    if oracle_step(grid, c(x, y), dx, dy, rule) {
+                        let j = (y as i64 + dy) as usize * grid.width() + (x as i64 + dx) as usize;
+                        if dist[i] + len < dist[j] - 1e-12 {
+                            dist[j] = dist[i] + len;
+                            changed = true;
+                        }
                     }
                 }
             }
@@ -76,11 +148,16 @@ fn assert_valid(
     for pair in path.windows(2) {
         let dx = pair[1].x as i64 - pair[0].x as i64;
         let dy = pair[1].y as i64 - pair[0].y as i64;
-        let m = MOVES
-            .iter()
-            .find(|m| m.dx == dx && m.dy == dy)
-            .unwrap_or_else(|| panic!("{:?} -> {:?} is not a move", pair[0], pair[1]));
-        assert!(grid.can_step(pair[0], *m, rule), "illegal step {pair:?}");
+        assert!(
+            dx.abs() <= 1 && dy.abs() <= 1 && (dx, dy) != (0, 0),
+            "{:?} -> {:?} is not a move",
+            pair[0],
+            pair[1]
+        );
+        assert!(
+            oracle_step(grid, pair[0], dx, dy, rule),
+            "illegal step {pair:?}"
+        );
     }
     assert_eq!(outcome.length_m, path_length_m(path, grid.resolution_m()));
     assert_eq!(outcome.turns, count_turns(path));
@@ -220,7 +297,11 @@ fn ties_are_broken_by_the_documented_rule() {
     .unwrap();
     assert_eq!(out.path, vec![c(0, 0), c(1, 1), c(2, 2), c(3, 2), c(4, 2)]);
     // Dijkstra pops by lowest g, then lowest index, and a cell keeps the parent that first
-    // offered its lowest g. Its path must be optimal and the same on every run.
+    // offered its lowest g. By hand (g of (x, y) is (x - y) + y√2 here): the goal's optimal
+    // predecessors are (3,1) (g 2 + √2 = 3.41, by a diagonal) and (3,2) (g 1 + 2√2 = 3.83, by a
+    // step east); (3,1) is expanded first and keeps the goal. (3,1)'s are (2,0) (g 2, diagonal)
+    // and (2,1) (g 1 + √2, east): (2,0) first. (2,0)'s only one is (1,0), whose is (0,0). So
+    // Dijkstra runs east first, then the diagonals: the mirror of A*'s path.
     let d1 = plan(
         &Dijkstra::new(),
         &g,
@@ -230,6 +311,7 @@ fn ties_are_broken_by_the_documented_rule() {
     )
     .unwrap();
     assert_eq!(d1.length_m, out.length_m);
+    assert_eq!(d1.path, vec![c(0, 0), c(1, 0), c(2, 0), c(3, 1), c(4, 2)]);
     for _ in 0..3 {
         let d = plan(
             &Dijkstra::new(),
