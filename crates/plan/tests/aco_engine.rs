@@ -50,7 +50,7 @@ fn in_pool(threads: usize, f: impl FnOnce() -> PlanOutcome + Send) -> PlanOutcom
 }
 
 #[test]
-fn one_and_two_threads_give_identical_outcomes() {
+fn one_two_and_three_threads_give_identical_outcomes() {
     let g = sim1();
     let (s, t) = corners(&g);
     for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
@@ -60,7 +60,10 @@ fn one_and_two_threads_give_identical_outcomes() {
             let run = || planner.plan(&request, 7, &mut NoopObserver).unwrap();
             let one = in_pool(1, run);
             let two = in_pool(2, run);
+            // Three threads split 16 ants unevenly, unlike one and two.
+            let three = in_pool(3, run);
             assert_eq!(one, two, "{preset} {rule}");
+            assert_eq!(one, three, "{preset} {rule}");
             assert_eq!(one.stats.iterations.len(), 12);
         }
     }
@@ -248,17 +251,56 @@ fn ants_stopped_by_the_step_cap_fail_and_are_counted() {
 fn invalid_configurations_are_rejected_before_planning() {
     let g = sim1();
     let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    // The same settings, valid, plan and the observer sees every iteration: the counting below
+    // can see a run.
+    let mut counting = Counting(0);
+    small("ieaco", &[])
+        .plan(&request, 0, &mut counting)
+        .unwrap();
+    assert_eq!(counting.0, 12);
+    // Every way to a colony with an invalid setting fails before a planner exists, so no
+    // iteration can run: the engine's constructor, the presets with overrides, and the
+    // registry that the CLI and the suites build planners with (before any job runs).
     let mut c = AcoConfig::ieaco();
     c.ants = 0;
     assert!(matches!(
         AcoPlanner::new("ieaco", c.clone()),
         Err(PlanError::InvalidParameter { name: "ants", .. })
     ));
-    let err = AcoPlanner::preset("ieaco", &[("rho".into(), "1.5".into())]).unwrap_err();
-    assert!(err.to_string().contains("rho"), "{err}");
+    for (key, value) in [
+        ("ants", "0"),
+        ("iterations", "0"),
+        ("rho", "1.5"),
+        ("rho", "nan"),
+    ] {
+        let o = [(key.to_string(), value.to_string())];
+        let err = AcoPlanner::preset("ieaco", &o).unwrap_err();
+        assert!(err.to_string().contains(key), "{key}={value}: {err}");
+        let err = antnav_plan::registry::make_planner("ieaco", &o)
+            .err()
+            .unwrap_or_else(|| panic!("{key}={value} made a planner"));
+        assert!(err.to_string().contains(key), "{key}={value}: {err}");
+    }
     let err = AcoPlanner::preset("ieac0", &[]).unwrap_err();
     assert!(err.to_string().contains("ieaco-r"), "{err}");
-    let _ = PlanRequest::new(&g, s, t);
+    // A valid colony asked to plan an invalid request stops before its first iteration.
+    let planner = small("ieaco", &[]);
+    for bad in [
+        PlanRequest::new(&g, GridCoord::new(20, 0), t),
+        PlanRequest::new(&g, s, GridCoord::new(0, 25)),
+    ] {
+        let mut counting = Counting(0);
+        let err = planner.plan(&bad, 0, &mut counting).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PlanError::StartOutOfBounds { .. } | PlanError::GoalOutOfBounds { .. }
+            ),
+            "{err}"
+        );
+        assert_eq!(counting.0, 0, "{err}");
+    }
 }
 
 #[test]
