@@ -64,7 +64,6 @@ fn place(shape: Shape, offset: Vector2<f64>, resolution_m: f64, snap: bool) -> S
         Shape::Polygon { vertices_m } => Shape::Polygon {
             vertices_m: vertices_m.into_iter().map(p).collect(),
         },
-        other => other,
     }
 }
 
