@@ -1,6 +1,9 @@
 //! The main path of data on shipped files: URDF -> robot radius; world file -> rasterised grid ->
-//! inflated by that radius -> planners -> a path that is legal on the inflated grid, whose world
-//! points keep the robot's radius from every obstacle shape.
+//! inflated -> planners -> a path that is legal on the inflated grid, whose cell centres keep
+//! their distance from every obstacle's true shape (measured by the world tests' independent
+//! f64 geometry, not by the rasteriser): more than the radius less half a cell diagonal when
+//! inflated by the radius, more than the radius when inflated by the radius plus half a cell
+//! diagonal (the inflation `antnav run` uses).
 
 // Test code: a failed unwrap is a failed test, with its message.
 #![allow(clippy::unwrap_used)]
@@ -10,6 +13,25 @@ use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
 use antnav_plan::{NoopObserver, PlanOutcome, PlanRequest, registry};
 use antnav_robot::load_urdf_file;
 use antnav_world::World;
+use nalgebra::Point2;
+
+#[path = "../crates/world/tests/common/mod.rs"]
+mod shapes;
+
+/// The world point (m) of cell `c`'s centre.
+fn centre(grid: &OccupancyGrid, c: GridCoord) -> Point2<f64> {
+    let [x, y] = grid.world_from_cell(c);
+    Point2::new(x, y)
+}
+
+/// The distance (m) from `p` to the nearest obstacle shape of `world`.
+fn clearance_m(world: &World, p: Point2<f64>) -> f64 {
+    world
+        .obstacles
+        .iter()
+        .map(|s| shapes::point_shape_distance(p, s))
+        .fold(f64::INFINITY, f64::min)
+}
 
 /// Every step of `path` is a legal move on `grid` under `rule`.
 fn assert_legal(grid: &OccupancyGrid, path: &[GridCoord], rule: DiagonalRule) {
@@ -56,12 +78,44 @@ fn burger_plans_across_the_office_on_the_inflated_grid() {
             "{} <= {straight_m}",
             astar.length_m
         );
-        // The path's cell centres keep at least the inflation radius from the raw rasterised
-        // obstacles (the inflation is what guarantees it).
-        let raw = world.rasterise().unwrap();
-        let distance = antnav_grid::distance::distance_transform(&raw);
-        for &c in &astar.path {
-            assert!(distance.distance_m(c) > radius_m, "{c:?} too close");
+        // Measured to the true shapes: a free cell's centre is more than the inflation from
+        // every occupied cell's centre, and a shape that occupies a cell reaches within half a
+        // cell diagonal of its centre, so the clearance exceeds radius - half diagonal.
+        let half_diagonal_m = grid.resolution_m() * std::f64::consts::SQRT_2 / 2.0;
+        let min_m = astar
+            .path
+            .iter()
+            .map(|&c| clearance_m(&world, centre(&grid, c)))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            min_m > radius_m - half_diagonal_m,
+            "{rule}: clearance {min_m}"
+        );
+        // Inflated by the radius plus half a cell diagonal, every centre keeps the radius.
+        let safe = world.planning_grid(radius_m + half_diagonal_m).unwrap();
+        // The goal above is too near a wall for the wider inflation: the first free one nearby.
+        let safe_goal = [
+            (8.5, 6.0),
+            (8.5, 6.5),
+            (8.0, 6.0),
+            (8.5, 5.5),
+            (8.0, 6.5),
+            (8.0, 5.5),
+        ]
+        .into_iter()
+        .filter_map(|(x, y)| safe.cell_from_world(x, y))
+        .find(|&c| safe.is_free(c))
+        .expect("a free goal in the east room");
+        assert!(safe.is_free(start), "start");
+        let request = PlanRequest::new(&safe, start, safe_goal).with_diagonal(rule);
+        let path = plan("astar", &request, &[]).path;
+        assert_legal(&safe, &path, rule);
+        for &c in &path {
+            let p = centre(&safe, c);
+            assert!(
+                clearance_m(&world, p) > radius_m,
+                "{c:?} at {p:?} too close"
+            );
         }
     }
 }
