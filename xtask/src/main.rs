@@ -11,6 +11,9 @@
 //!   (default output: the first shard folder's parent).
 //! - `trapmaps [--out DIR] [--seeds A..B]`: the seeded trap maps (tuning and test sets) under
 //!   `target/trapmaps/` (see [`trapmaps`]).
+//! - `fuzz [--inputs N] [--seed S] [--reader NAME,...]`: the seeded fuzzing of every file reader
+//!   (`crates/fuzz`, release build), 100,000 inputs per reader by default; fails on any panic,
+//!   slow input or input over the memory bound, and saves those under `target/fuzz-failures/`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -27,13 +30,36 @@ fn main() -> Result<()> {
         Some("suite") => suite(&args[1..]),
         Some("merge") => merge(&args[1..]),
         Some("trapmaps") => trapmaps::trapmaps(&project_root(), &args[1..]),
+        Some("fuzz") => fuzz(&args[1..]),
         Some(other) => {
-            bail!("unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps)")
+            bail!(
+                "unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps, fuzz)"
+            )
         }
         None => bail!(
-            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B]>"
+            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B] | fuzz [--inputs N]>"
         ),
     }
+}
+
+/// `antnav-fuzz` in release with the given flags; the failing inputs go under the target folder.
+fn fuzz(flags: &[String]) -> Result<()> {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| project_root().join("target"));
+    let mut cmd = cargo();
+    cmd.args([
+        "run",
+        "--release",
+        "--quiet",
+        "--package",
+        "antnav-fuzz",
+        "--",
+    ])
+    .arg("--save")
+    .arg(target.join("fuzz-failures"))
+    .args(flags);
+    run(&mut cmd)
 }
 
 fn project_root() -> PathBuf {
