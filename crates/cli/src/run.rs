@@ -14,7 +14,6 @@ use antnav_plan::postprocess::PostProcess;
 use antnav_scenario::{EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
 use anyhow::{Context, Result, bail};
 
-use crate::args::parse_numbers;
 use crate::maps::load_world;
 
 /// Output format.
@@ -42,7 +41,7 @@ pub struct RunArgs {
     /// Default: the TurtleBot3 Burger of robots/, built in.
     #[arg(long)]
     robot: Option<PathBuf>,
-    /// Start pose `X,Y[,YAW]`: world frame, m; YAW in rad, or with a `deg` suffix (`90deg`).
+    /// Start pose `X,Y[,YAW]`: world frame, m; YAW with its unit, `90deg` or `1.57rad`.
     /// Without YAW the robot starts facing its path.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "pair")]
     start: Option<String>,
@@ -97,55 +96,6 @@ pub struct RunArgs {
     recording: crate::record::RecordArgs,
 }
 
-/// Parses `X,Y[,YAW]` (YAW in rad, or with a `deg`/`rad` suffix).
-fn parse_pose(flag: &str, text: &str) -> Result<([f64; 2], Option<f64>)> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    match parts.len() {
-        2 => Ok((parse_numbers::<2>(flag, text, "X,Y[,YAW] in m")?, None)),
-        3 => {
-            let xy = parse_numbers::<2>(flag, &parts[..2].join(","), "X,Y[,YAW] in m")?;
-            let yaw = parts[2];
-            let (number, degrees) = if let Some(n) = yaw.strip_suffix("deg") {
-                (n, true)
-            } else {
-                (yaw.strip_suffix("rad").unwrap_or(yaw), false)
-            };
-            let value = number
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .with_context(|| {
-                    format!("--{flag} `{text}`: yaw `{yaw}` is not a number (rad, or `90deg`)")
-                })?;
-            Ok((xy, Some(if degrees { value.to_radians() } else { value })))
-        }
-        _ => bail!("--{flag} `{text}`: expected X,Y or X,Y,YAW"),
-    }
-}
-
-/// Planner overrides for `planner` from `--set` (`PLANNER:KEY=VALUE` naming another planner is
-/// an error, since `antnav run` drives one).
-fn overrides(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    for item in set {
-        let (target, kv) = match item.split_once(':') {
-            Some((p, kv)) if !p.contains('=') => (Some(p), kv),
-            _ => (None, item.as_str()),
-        };
-        if let Some(t) = target
-            && t != planner
-        {
-            bail!("--set `{item}` names planner `{t}`, but the run uses `{planner}`");
-        }
-        let Some((k, v)) = kv.split_once('=') else {
-            bail!("--set `{item}`: expected [PLANNER:]KEY=VALUE");
-        };
-        out.push((k.trim().to_string(), v.trim().to_string()));
-    }
-    Ok(out)
-}
-
 /// Runs `antnav run`.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let (world_path, start, goal) = match (&args.pairs, &args.pair) {
@@ -180,8 +130,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
         _ => {
             let world = args.world.clone().context("--world is required")?;
-            let start = parse_pose("start", args.start.as_deref().unwrap_or_default())?;
-            let goal = parse_pose("goal", args.goal.as_deref().unwrap_or_default())?;
+            let start =
+                crate::args::parse_pose("start", args.start.as_deref().unwrap_or_default())?;
+            let goal = crate::args::parse_pose("goal", args.goal.as_deref().unwrap_or_default())?;
             (world, start, goal)
         }
     };
@@ -191,7 +142,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     spec.start_yaw_rad = start.1;
     spec.goal_yaw_rad = goal.1;
     spec.seed = args.seed;
-    spec.overrides = overrides(&args.planner, &args.set)?;
+    spec.overrides = crate::plan::overrides_for_one(&args.planner, &args.set)?;
     for item in &args.tracker {
         let Some((k, v)) = item.split_once('=') else {
             bail!("--tracker `{item}`: expected NAME=VALUE");
@@ -228,6 +179,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     } else {
         None
     };
+    let spinner = crate::progress::spinner("planning, then driving in the simulator");
     let output = match recorder {
         None => antnav_scenario::run(&spec, &mut NoopRunObserver),
         Some(recorder) => {
@@ -245,7 +197,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             output
         }
     }
-    .with_context(|| format!("antnav run on {}", world_path.display()))?;
+    .with_context(|| format!("antnav run on {}", world_path.display()));
+    spinner.finish_and_clear();
+    let output = output?;
     match args.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
         Format::Text => print_text(&spec, &world_path, &output),

@@ -50,7 +50,7 @@ fn in_pool(threads: usize, f: impl FnOnce() -> PlanOutcome + Send) -> PlanOutcom
 }
 
 #[test]
-fn one_and_two_threads_give_identical_outcomes() {
+fn one_two_and_three_threads_give_identical_outcomes() {
     let g = sim1();
     let (s, t) = corners(&g);
     for rule in [DiagonalRule::NoCornerCutting, DiagonalRule::CornerCutting] {
@@ -60,7 +60,10 @@ fn one_and_two_threads_give_identical_outcomes() {
             let run = || planner.plan(&request, 7, &mut NoopObserver).unwrap();
             let one = in_pool(1, run);
             let two = in_pool(2, run);
+            // Three threads split 16 ants unevenly, unlike one and two.
+            let three = in_pool(3, run);
             assert_eq!(one, two, "{preset} {rule}");
+            assert_eq!(one, three, "{preset} {rule}");
             assert_eq!(one.stats.iterations.len(), 12);
         }
     }
@@ -248,17 +251,56 @@ fn ants_stopped_by_the_step_cap_fail_and_are_counted() {
 fn invalid_configurations_are_rejected_before_planning() {
     let g = sim1();
     let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    // The same settings, valid, plan and the observer sees every iteration: the counting below
+    // can see a run.
+    let mut counting = Counting(0);
+    small("ieaco", &[])
+        .plan(&request, 0, &mut counting)
+        .unwrap();
+    assert_eq!(counting.0, 12);
+    // Every way to a colony with an invalid setting fails before a planner exists, so no
+    // iteration can run: the engine's constructor, the presets with overrides, and the
+    // registry that the CLI and the suites build planners with (before any job runs).
     let mut c = AcoConfig::ieaco();
     c.ants = 0;
     assert!(matches!(
         AcoPlanner::new("ieaco", c.clone()),
         Err(PlanError::InvalidParameter { name: "ants", .. })
     ));
-    let err = AcoPlanner::preset("ieaco", &[("rho".into(), "1.5".into())]).unwrap_err();
-    assert!(err.to_string().contains("rho"), "{err}");
+    for (key, value) in [
+        ("ants", "0"),
+        ("iterations", "0"),
+        ("rho", "1.5"),
+        ("rho", "nan"),
+    ] {
+        let o = [(key.to_string(), value.to_string())];
+        let err = AcoPlanner::preset("ieaco", &o).unwrap_err();
+        assert!(err.to_string().contains(key), "{key}={value}: {err}");
+        let err = antnav_plan::registry::make_planner("ieaco", &o)
+            .err()
+            .unwrap_or_else(|| panic!("{key}={value} made a planner"));
+        assert!(err.to_string().contains(key), "{key}={value}: {err}");
+    }
     let err = AcoPlanner::preset("ieac0", &[]).unwrap_err();
     assert!(err.to_string().contains("ieaco-r"), "{err}");
-    let _ = PlanRequest::new(&g, s, t);
+    // A valid colony asked to plan an invalid request stops before its first iteration.
+    let planner = small("ieaco", &[]);
+    for bad in [
+        PlanRequest::new(&g, GridCoord::new(20, 0), t),
+        PlanRequest::new(&g, s, GridCoord::new(0, 25)),
+    ] {
+        let mut counting = Counting(0);
+        let err = planner.plan(&bad, 0, &mut counting).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PlanError::StartOutOfBounds { .. } | PlanError::GoalOutOfBounds { .. }
+            ),
+            "{err}"
+        );
+        assert_eq!(counting.0, 0, "{err}");
+    }
 }
 
 #[test]
@@ -308,4 +350,44 @@ fn the_optional_update_rules_are_wired_and_thread_independent() {
         assert_eq!(one.path.last(), Some(&t));
         assert!(one.length_m >= optimum - 1e-9, "{extra:?}");
     }
+}
+
+/// The local search of `local-search-window` applied to the returned path only
+/// (`local-search-scope = final`) never lengthens it, shortens the `aco` colony's path in most
+/// seeds, and gives a simple path of neighbouring cells; with it on every ant (`ieaco-ls`) the
+/// outcome is the same with one and two threads.
+#[test]
+fn local_search_shortens_paths_and_stays_deterministic() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    let plain = small("aco", &[]);
+    let final_only = small(
+        "aco",
+        &[
+            ("local-search-window", "8"),
+            ("local-search-scope", "final"),
+        ],
+    );
+    let mut shorter = 0;
+    for seed in 0..6 {
+        let a = plain.plan(&request, seed, &mut NoopObserver).unwrap();
+        let b = final_only.plan(&request, seed, &mut NoopObserver).unwrap();
+        assert!(b.length_m <= a.length_m + 1e-9, "seed {seed}");
+        assert!((path_length_m(&b.path, 1.0) - b.length_m).abs() < 1e-9);
+        let mut cells = b.path.clone();
+        cells.sort_by_key(|c| (c.x, c.y));
+        cells.dedup();
+        assert_eq!(cells.len(), b.path.len(), "seed {seed}: a cell repeats");
+        for p in b.path.windows(2) {
+            let (dx, dy) = (p[0].x.abs_diff(p[1].x), p[0].y.abs_diff(p[1].y));
+            assert!(dx <= 1 && dy <= 1 && dx + dy > 0, "seed {seed}: {p:?}");
+        }
+        shorter += usize::from(b.length_m < a.length_m - 1e-9);
+    }
+    assert!(shorter >= 3, "shorter in {shorter} of 6 seeds");
+    let ls = small("ieaco-ls", &[]);
+    let one = in_pool(1, || ls.plan(&request, 3, &mut NoopObserver).unwrap());
+    let two = in_pool(2, || ls.plan(&request, 3, &mut NoopObserver).unwrap());
+    assert_eq!(format!("{one:?}"), format!("{two:?}"));
 }
