@@ -1,0 +1,330 @@
+//! The colony presets against A* on large grids, one thread (issue 13, "Large grids").
+//!
+//! `cargo run --release -p antnav-scenario --example large_grids -- [--planners a,b,..]
+//! [--seeds N] [--max-steps-factor F] [--skip-worlds] [--skip-movingai]`
+//!
+//! 1. The office and warehouse worlds at their 0.05 m resolution, inflated as `antnav run`
+//!    inflates them (`RunSpec::inflation_m`, the Burger's circumscribed radius plus half a cell
+//!    diagonal, then `World::planning_grid`), the 10 pairs of each of
+//!    `scenarios/pairs/{office,warehouse}.toml`, no corner cutting. Per pair and planner:
+//!    reached or not, raw planned length (cell centres), gap to A*'s length, turns against
+//!    A*'s, planning time; then per world and planner the median gap, median time and how many
+//!    plans have no more turns than A*'s.
+//! 2. The 512x512 MovingAI maps random512-10-0, 8room_000 and maze512-32-9 of
+//!    `../shared/bench-data/movingai` (or `$ANTNAV_BENCH_DATA/movingai`; skipped with a note when
+//!    absent, each map skipped with a note when its files are): the last ten scenarios of each
+//!    `.scen` (the longest bucket), no corner cutting (the MovingAI optimum's rule). Per map and
+//!    planner: reached count, median gap to the scenario's optimal length, median time.
+//!
+//! The colonies run with their preset parameters (M = 50, K = 100) and the default step cap
+//! (`max-steps = auto`, twice the free cells; with backtracking out of dead ends every ant then
+//! reaches a reachable goal). `--max-steps-factor F` sets `max-steps = ceil(F x optimal length
+//! in cells)` on the MovingAI maps instead (the cap `cargo bench --bench aco` used). `--seeds N`
+//! runs seeds 1..=N per plan (default 1). Everything runs inside a 1-thread rayon pool; times
+//! are wall-clock medians on whatever the machine is doing.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use antnav_grid::io::movingai::{read_map, read_scen};
+use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+use antnav_plan::{NoopObserver, PlanOutcome, PlanRequest, registry};
+use antnav_scenario::{PairsFile, RunSpec};
+
+type Error = Box<dyn std::error::Error>;
+
+fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// One plan: its outcome (or the error text) and its wall-clock time, s.
+struct Timed {
+    outcome: Result<PlanOutcome, String>,
+    time_s: f64,
+    ants_failed: u64,
+    ants_total: u64,
+}
+
+fn plan_once(
+    pool: &rayon::ThreadPool,
+    planner_name: &str,
+    overrides: &[(String, String)],
+    grid: &OccupancyGrid,
+    start: GridCoord,
+    goal: GridCoord,
+    seed: u64,
+) -> Result<Timed, Error> {
+    let planner = registry::make_planner(planner_name, overrides)?;
+    let request = PlanRequest::new(grid, start, goal).with_diagonal(DiagonalRule::NoCornerCutting);
+    let t = Instant::now();
+    let outcome = pool.install(|| planner.plan(&request, seed, &mut NoopObserver));
+    let time_s = t.elapsed().as_secs_f64();
+    let (ants_failed, ants_total) = outcome
+        .as_ref()
+        .map_or((0, 0), |o| (o.stats.ants_failed, o.stats.ants_total));
+    Ok(Timed {
+        outcome: outcome.map_err(|e| e.to_string()),
+        time_s,
+        ants_failed,
+        ants_total,
+    })
+}
+
+struct Options {
+    planners: Vec<String>,
+    seeds: u64,
+    max_steps_factor: Option<f64>,
+    worlds: bool,
+    movingai: bool,
+}
+
+fn parse_args() -> Result<Options, Error> {
+    let mut o = Options {
+        planners: vec!["astar".into(), "ieaco-asrank".into(), "ieaco-ls".into()],
+        seeds: 1,
+        max_steps_factor: None,
+        worlds: true,
+        movingai: true,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
+        match a.as_str() {
+            "--planners" => {
+                o.planners = value("--planners")?
+                    .split(',')
+                    .map(str::to_string)
+                    .collect()
+            }
+            "--seeds" => o.seeds = value("--seeds")?.parse()?,
+            "--max-steps-factor" => o.max_steps_factor = Some(value("--max-steps-factor")?.parse()?),
+            "--skip-worlds" => o.worlds = false,
+            "--skip-movingai" => o.movingai = false,
+            other => return Err(format!("unknown argument `{other}`").into()),
+        }
+    }
+    if o.seeds == 0 {
+        return Err("--seeds must be at least 1".into());
+    }
+    if !o.planners.iter().any(|p| p == "astar") {
+        o.planners.insert(0, "astar".into());
+    }
+    Ok(o)
+}
+
+fn main() -> Result<(), Error> {
+    let o = parse_args()?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    if o.worlds {
+        worlds(&o, &pool)?;
+    }
+    if o.movingai {
+        match antnav_testdata::bench_data("movingai", "the 512x512 MovingAI part") {
+            Some(folder) => movingai(&o, &pool, &folder)?,
+            None => println!("\n512x512 MovingAI maps: skipped (bench data absent)"),
+        }
+    }
+    Ok(())
+}
+
+fn worlds(o: &Options, pool: &rayon::ThreadPool) -> Result<(), Error> {
+    let robot = antnav_robot::load_urdf_file(&repo("robots/turtlebot3_burger.urdf"))?;
+    for file in ["scenarios/pairs/office.toml", "scenarios/pairs/warehouse.toml"] {
+        let path = repo(file);
+        let pairs = PairsFile::from_file(&path)?;
+        let world_path = pairs
+            .world
+            .clone()
+            .ok_or(format!("{}: names no world", path.display()))?;
+        let world = antnav_world::World::from_file(&world_path)?;
+        let first = pairs
+            .pairs
+            .first()
+            .ok_or(format!("{}: no pairs", path.display()))?;
+        // The inflation `antnav run` uses for this world and robot.
+        let inflation_m =
+            RunSpec::new(world.clone(), robot.clone(), first.start_m, first.goal_m, "astar")
+                .inflation_m();
+        let grid = world.planning_grid(inflation_m)?;
+        println!(
+            "\n## {} ({}x{} cells at {} m, inflated by {:.4} m), {} pairs, one thread, seeds 1..={}\n",
+            world.name,
+            grid.width(),
+            grid.height(),
+            world.resolution_m,
+            inflation_m,
+            pairs.pairs.len(),
+            o.seeds
+        );
+        println!("| pair | planner | seed | reached | length m | gap to A* % | turns (A*) | time s |");
+        println!("|---|---|---:|---|---:|---:|---:|---:|");
+        let mut per_planner: Vec<(Vec<f64>, Vec<f64>, usize, usize, usize)> =
+            vec![(Vec::new(), Vec::new(), 0, 0, 0); o.planners.len()];
+        for pair in &pairs.pairs {
+            let cell = |what: &str, p: [f64; 2]| {
+                grid.cell_from_world(p[0], p[1])
+                    .filter(|&c| grid.is_free(c))
+                    .ok_or(format!(
+                        "{}: pair {} {what} ({}, {}) is not a free cell of the planning grid",
+                        path.display(),
+                        pair.name,
+                        p[0],
+                        p[1]
+                    ))
+            };
+            let (start, goal) = (cell("start", pair.start_m)?, cell("goal", pair.goal_m)?);
+            let astar = plan_once(pool, "astar", &[], &grid, start, goal, 1)?;
+            let a = astar
+                .outcome
+                .as_ref()
+                .map_err(|e| format!("pair {}: A* found no path: {e}", pair.name))?;
+            let (a_len, a_turns) = (a.length_m, a.turns);
+            for (i, planner) in o.planners.iter().enumerate() {
+                let seeds = if planner == "astar" { 1 } else { o.seeds };
+                for seed in 1..=seeds {
+                    let t = if planner == "astar" {
+                        astar_clone(&astar)
+                    } else {
+                        plan_once(pool, planner, &[], &grid, start, goal, seed)?
+                    };
+                    let acc = &mut per_planner[i];
+                    acc.4 += 1;
+                    acc.1.push(t.time_s);
+                    match &t.outcome {
+                        Ok(p) => {
+                            let gap = 100.0 * (p.length_m - a_len) / a_len;
+                            acc.0.push(gap);
+                            acc.2 += 1;
+                            if p.turns <= a_turns {
+                                acc.3 += 1;
+                            }
+                            println!(
+                                "| {} | {planner} | {seed} | yes | {:.3} | {gap:.2} | {} ({a_turns}) | {:.3} |",
+                                pair.name, p.length_m, p.turns, t.time_s
+                            );
+                        }
+                        Err(e) => {
+                            acc.0.push(f64::INFINITY);
+                            println!(
+                                "| {} | {planner} | {seed} | no: {e} | | | | {:.3} |",
+                                pair.name, t.time_s
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        println!(
+            "\n| {} | reached | median gap to A* % | median time s | turns <= A*'s |",
+            world.name
+        );
+        println!("|---|---:|---:|---:|---:|");
+        for (planner, (gaps, times, reached, turns_ok, n)) in o.planners.iter().zip(per_planner) {
+            println!(
+                "| {planner} | {reached}/{n} | {:.2} | {:.3} | {turns_ok}/{n} |",
+                median(gaps),
+                median(times)
+            );
+        }
+    }
+    Ok(())
+}
+
+/// A copy of A*'s timed plan (printed in its row without planning again).
+fn astar_clone(t: &Timed) -> Timed {
+    Timed {
+        outcome: t.outcome.clone(),
+        time_s: t.time_s,
+        ants_failed: t.ants_failed,
+        ants_total: t.ants_total,
+    }
+}
+
+fn movingai(o: &Options, pool: &rayon::ThreadPool, folder: &Path) -> Result<(), Error> {
+    println!(
+        "\n## 512x512 MovingAI maps, last 10 scenarios (longest bucket), no corner cutting, one thread, seeds 1..={}, max-steps {}\n",
+        o.seeds,
+        o.max_steps_factor
+            .map_or("auto (2 x free cells)".to_string(), |f| format!(
+                "{f} x optimal length"
+            ))
+    );
+    println!(
+        "| map | bucket | optimum | planner | seed | reached | length | gap % | failed ants | time s |"
+    );
+    println!("|---|---:|---:|---|---:|---|---:|---:|---:|---:|");
+    let mut summary = Vec::new();
+    for map in ["random512-10-0.map", "8room_000.map", "maze512-32-9.map"] {
+        let (map_path, scen_path) = (folder.join(map), folder.join(format!("{map}.scen")));
+        if !map_path.is_file() || !scen_path.is_file() {
+            println!("note: {} or its .scen absent; skipped", map_path.display());
+            continue;
+        }
+        let grid = read_map(&map_path)?;
+        let scen = read_scen(&scen_path)?;
+        for planner in &o.planners {
+            let (mut gaps, mut times, mut reached, mut n) = (Vec::new(), Vec::new(), 0, 0);
+            for s in scen.iter().rev().take(10) {
+                let overrides = match (planner.as_str(), o.max_steps_factor) {
+                    ("astar", _) | (_, None) => Vec::new(),
+                    (_, Some(f)) => vec![(
+                        "max-steps".to_string(),
+                        ((f * s.optimal_length).ceil() as usize).to_string(),
+                    )],
+                };
+                let seeds = if planner == "astar" { 1 } else { o.seeds };
+                for seed in 1..=seeds {
+                    let t = plan_once(pool, planner, &overrides, &grid, s.start, s.goal, seed)?;
+                    n += 1;
+                    times.push(t.time_s);
+                    match &t.outcome {
+                        Ok(p) => {
+                            // The MovingAI grids have unit cells, so length_m is in cells.
+                            let gap = 100.0 * (p.length_m - s.optimal_length) / s.optimal_length;
+                            gaps.push(gap);
+                            reached += 1;
+                            println!(
+                                "| {map} | {} | {:.2} | {planner} | {seed} | yes | {:.2} | {gap:.2} | {}/{} | {:.3} |",
+                                s.bucket,
+                                s.optimal_length,
+                                p.length_m,
+                                t.ants_failed,
+                                t.ants_total,
+                                t.time_s
+                            );
+                        }
+                        Err(e) => {
+                            gaps.push(f64::INFINITY);
+                            println!(
+                                "| {map} | {} | {:.2} | {planner} | {seed} | no: {e} | | | | {:.3} |",
+                                s.bucket, s.optimal_length, t.time_s
+                            );
+                        }
+                    }
+                }
+            }
+            summary.push((map, planner.clone(), reached, n, median(gaps), median(times)));
+        }
+    }
+    println!("\n| map | planner | reached | median gap to optimum % | median time s |");
+    println!("|---|---|---:|---:|---:|");
+    for (map, planner, reached, n, gap, time) in summary {
+        println!("| {map} | {planner} | {reached}/{n} | {gap:.2} | {time:.3} |");
+    }
+    Ok(())
+}
