@@ -12,10 +12,13 @@ pub use request::{
 };
 
 pub mod aco;
+pub mod anyangle;
+pub mod evolve;
 pub mod metrics;
 pub mod postprocess;
 pub mod registry;
 pub mod search;
 pub mod summary;
 
+pub use anyangle::{LazyThetaStar, ThetaStar};
 pub use search::{AStar, Dijkstra};

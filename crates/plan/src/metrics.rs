@@ -1,8 +1,13 @@
 //! The paper's path metrics: length (Eq. 18–19), turns, heading change, safety S (Eq. 20–23),
 //! analytic energy E (Eq. 24–28) and the weighted objective R (Eq. 31).
 //!
-//! Paths are grid cells from start to goal; lengths are in m (cell steps times the grid
-//! resolution), so on the paper's unit grids (resolution 1) they are the paper's numbers.
+//! Paths are cells from start to goal: every cell of a grid path (consecutive cells
+//! 8-adjacent), or the vertices of an any-angle path joined by straight segments between cell
+//! centres ([`crate::anyangle`]). Lengths are in m (Euclidean segment lengths times the grid
+//! resolution), so on the paper's unit grids (resolution 1) they are the paper's numbers; turns
+//! are counted at the vertices; the points `p_i` of the safety index (Eq. 20–23) are the cells
+//! the path passes through ([`crate::postprocess::traced_cells`]: a grid path's own cells), so an
+//! any-angle path and a grid path are scored on the same footing.
 //! How each garbled equation is read is in `shared/docs/paper-notes.md`; the choices made here
 //! are stated on each item.
 
@@ -459,7 +464,9 @@ impl PathMetrics {
 
     /// Evaluates `path` on `grid` with the clearance `D_min` (m) of each point given by
     /// `clearance_m` (normally the distance transform of `grid`); an infinite clearance (no
-    /// obstacle) is clamped to the map's diagonal, `hypot(width, height) × resolution`.
+    /// obstacle) is clamped to the map's diagonal, `hypot(width, height) × resolution`. The
+    /// points are the cells the path passes through ([`crate::postprocess::traced_cells`]): for a
+    /// grid path its own cells, for an any-angle path the cells its segments sweep.
     pub fn evaluate_with_clearance(
         path: &[GridCoord],
         grid: &OccupancyGrid,
@@ -490,7 +497,9 @@ impl PathMetrics {
         let heading_change_rad = total_heading_change_rad(path);
         let diagonal_m = (grid.width() as f64).hypot(grid.height() as f64) * resolution_m;
         let safety = safety_index(
-            path.iter().map(|&c| clearance_m(c)),
+            crate::postprocess::traced_cells(path)
+                .into_iter()
+                .map(&clearance_m),
             &config.safety,
             diagonal_m,
         )?;

@@ -295,10 +295,30 @@ pub fn post_process(
 /// agree. Both end cells must be free; `a == b` is visible when the cell is free. Cost: one
 /// look-up per cell crossed.
 pub fn line_of_sight(grid: &OccupancyGrid, a: GridCoord, b: GridCoord, rule: DiagonalRule) -> bool {
-    use std::cmp::Ordering;
     if !grid.is_free(a) || !grid.is_free(b) {
         return false;
     }
+    supercover(a, b, |x, y, corner| {
+        if let Some((sx, sy)) = corner
+            && rule == DiagonalRule::NoCornerCutting
+            && !(grid.is_free_at(x - sx, y) && grid.is_free_at(x, y - sy))
+        {
+            return false;
+        }
+        grid.is_free_at(x, y)
+    })
+}
+
+/// The cells the segment between the centres of `a` and `b` passes through, after `a`, in order
+/// (the traversal of [`line_of_sight`], exact in integers): each call of `visit(x, y, corner)`
+/// is one step to cell `(x, y)`, straight, or diagonal through an exact cell corner, where
+/// `corner` is the step's `(sx, sy)`. Stops and returns false as soon as `visit` does.
+fn supercover(
+    a: GridCoord,
+    b: GridCoord,
+    mut visit: impl FnMut(i64, i64, Option<(i64, i64)>) -> bool,
+) -> bool {
+    use std::cmp::Ordering;
     let (mut x, mut y) = (a.x as i64, a.y as i64);
     let (dx, dy) = (b.x as i64 - x, b.y as i64 - y);
     let (nx, ny, sx, sy) = (dx.abs(), dy.abs(), dx.signum(), dy.signum());
@@ -314,32 +334,48 @@ pub fn line_of_sight(grid: &OccupancyGrid, a: GridCoord, b: GridCoord, rule: Dia
         } else {
             ((2 * ix + 1) * ny).cmp(&((2 * iy + 1) * nx))
         };
-        match order {
+        let corner = match order {
             Ordering::Less => {
                 x += sx;
                 ix += 1;
+                None
             }
             Ordering::Greater => {
                 y += sy;
                 iy += 1;
+                None
             }
             Ordering::Equal => {
-                if rule == DiagonalRule::NoCornerCutting
-                    && !(grid.is_free_at(x + sx, y) && grid.is_free_at(x, y + sy))
-                {
-                    return false;
-                }
                 x += sx;
                 y += sy;
                 ix += 1;
                 iy += 1;
+                Some((sx, sy))
             }
-        }
-        if !grid.is_free_at(x, y) {
+        };
+        if !visit(x, y, corner) {
             return false;
         }
     }
     true
+}
+
+/// The cells a path of vertices joined by straight segments between cell centres passes
+/// through, start to goal (the traversal of [`line_of_sight`] per segment, the shared vertex
+/// once): a sequence of 8-adjacent cells, stepping diagonally where a segment passes exactly
+/// through a cell corner. For a grid path (consecutive cells 8-adjacent) it is the path
+/// itself; for an any-angle path ([`crate::anyangle`]) it is the grid path the robot's centre
+/// sweeps. Repeated consecutive points are skipped.
+pub fn traced_cells(path: &[GridCoord]) -> Vec<GridCoord> {
+    let mut out: Vec<GridCoord> = path.first().copied().into_iter().collect();
+    for w in path.windows(2) {
+        supercover(w[0], w[1], |x, y, _| {
+            // Coordinates stay between two valid cells, so they are non-negative.
+            out.push(GridCoord::new(x as usize, y as usize));
+            true
+        });
+    }
+    out
 }
 
 /// Greedy farthest-visible string pulling on a grid path (`path`, start to goal).

@@ -1,29 +1,99 @@
 //! Planners by name, as the command line and scenario files spell them.
 //!
-//! [`make_planner`] is one `match` on the name; a new planner is one more arm there and one
-//! more entry in [`SEARCH_NAMES`] (a new colony preset only needs its entry in
-//! [`crate::aco::PRESET_NAMES`]).
+//! [`make_planner`] is one `match` on the name; a new planner is one more arm there, one more
+//! entry in [`SEARCH_NAMES`] or [`POPULATION_NAMES`], and its line in [`describe`] and
+//! [`parameter_names`] (a new colony preset needs its entry in [`crate::aco::PRESET_NAMES`]
+//! and its line in [`describe`]).
+//!
+//! S-IACO, which the paper's Tables 8 and 9 compare with, is not a planner here: no public
+//! description of it exists, so comparison tables list it as [`NOT_AVAILABLE`].
 
+use crate::anyangle::{LazyThetaStar, ThetaStar};
+use crate::evolve::{GaConfig, GaPlanner, PsoConfig, PsoPlanner};
 use crate::search::{AStar, Dijkstra};
 use crate::{PlanError, Planner};
 
-/// The exact searches [`make_planner`] accepts besides the colony presets.
-const SEARCH_NAMES: &[&str] = &["astar", "dijkstra"];
+/// The searches [`make_planner`] accepts besides the colony presets: the exact ones, then the
+/// any-angle ones.
+const SEARCH_NAMES: &[&str] = &["astar", "dijkstra", "theta-star", "lazy-theta-star"];
 
-/// The names [`make_planner`] accepts, in the order reports list them: the exact searches,
-/// then the colony presets.
+/// The population planners besides the colony: GA and PSO ([`crate::evolve`]).
+const POPULATION_NAMES: &[&str] = &["ga", "pso"];
+
+/// Systems the paper compares with that have no public description and so no planner here;
+/// a comparison table lists each as [`NOT_AVAILABLE`] (`shared/docs/comparators.md`).
+pub const UNAVAILABLE_SYSTEMS: &[&str] = &["S-IACO"];
+
+/// What a comparison table shows for a system in [`UNAVAILABLE_SYSTEMS`].
+pub const NOT_AVAILABLE: &str = "not available";
+
+/// The names [`make_planner`] accepts, in the order reports list them: the exact and
+/// any-angle searches, the colony presets, then GA and PSO.
 pub fn planner_names() -> Vec<&'static str> {
     SEARCH_NAMES
         .iter()
         .chain(crate::aco::PRESET_NAMES)
+        .chain(POPULATION_NAMES)
         .copied()
         .collect()
+}
+
+/// A one-line description of the planner called `planner` (`None` for an unknown name).
+pub fn describe(planner: &str) -> Option<&'static str> {
+    Some(match planner {
+        "astar" => "A*, octile heuristic: the exact 8-connected shortest path",
+        "dijkstra" => "Dijkstra: the exact 8-connected shortest path, no heuristic",
+        "theta-star" => {
+            "Theta* (Nash et al. 2007): any-angle A*, line of sight to the parent's parent"
+        }
+        "lazy-theta-star" => {
+            "Lazy Theta* (Nash, Koenig & Tovey 2010): Theta* testing line of sight at expansion"
+        }
+        "aco" => "traditional ACO (Eq. 2-5): roulette, Ant System update",
+        "aco-1" => "ACO + non-uniform initial pheromone (Sec. 4.1)",
+        "aco-2" => "ACO-1 + epsilon-greedy transition (Sec. 4.2)",
+        "aco-3" => "ACO-2 + adaptive alpha and beta (Sec. 4.3)",
+        "aco-4" => "ACO-3 + multi-objective heuristic (Sec. 4.4)",
+        "ieaco" => "IEACO (Sec. 4.1-4.5): ACO-4 + dynamic rho and Q, MMAS bounds",
+        "ieaco-r" => "IEACO ranking ants by the objective R of Eq. 31 (Sec. 4.6)",
+        "ieaco-asrank" => {
+            "IEACO with AS_rank deposit, MMAS restart, fixed delta (ours, not the paper's)"
+        }
+        "ga" => {
+            "genetic algorithm over grid paths: crossover at a shared cell, re-routing mutation"
+        }
+        "pso" => "particle swarm over waypoints, decoded by line of sight and A* repair",
+        _ => return None,
+    })
+}
+
+/// The `--set` keys the planner called `planner` accepts (`&[]` for the searches).
+pub fn parameter_names(planner: &str) -> Result<&'static [&'static str], PlanError> {
+    match planner {
+        p if SEARCH_NAMES.contains(&p) => Ok(&[]),
+        p if crate::aco::PRESET_NAMES.contains(&p) => Ok(crate::aco::AcoConfig::PARAMETER_NAMES),
+        "ga" => Ok(GaConfig::PARAMETER_NAMES),
+        "pso" => Ok(PsoConfig::PARAMETER_NAMES),
+        other => Err(unknown_planner(other)),
+    }
+}
+
+/// The error of an unknown planner name, listing the known ones.
+fn unknown_planner(name: &str) -> PlanError {
+    PlanError::InvalidParameter {
+        name: "planner",
+        reason: format!(
+            "unknown planner `{name}` (known: {})",
+            planner_names().join(", ")
+        ),
+    }
 }
 
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
 ///
 /// An unknown name is `InvalidParameter { name: "planner", .. }` listing the known names. The
-/// exact searches (`astar`, `dijkstra`) have no parameters and reject any override.
+/// searches (`astar`, `dijkstra`, `theta-star`, `lazy-theta-star`) have no parameters and
+/// reject any override; the others accept the keys of [`parameter_names`].
 pub fn make_planner(
     name: &str,
     overrides: &[(String, String)],
@@ -37,16 +107,24 @@ pub fn make_planner(
             reject_overrides(name, overrides)?;
             Ok(Box::new(Dijkstra::new()))
         }
+        "theta-star" => {
+            reject_overrides(name, overrides)?;
+            Ok(Box::new(ThetaStar))
+        }
+        "lazy-theta-star" => {
+            reject_overrides(name, overrides)?;
+            Ok(Box::new(LazyThetaStar))
+        }
+        "ga" => Ok(Box::new(GaPlanner::new(
+            GaConfig::default().with_overrides(overrides)?,
+        )?)),
+        "pso" => Ok(Box::new(PsoPlanner::new(
+            PsoConfig::default().with_overrides(overrides)?,
+        )?)),
         preset if crate::aco::PRESET_NAMES.contains(&preset) => {
             Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
-        other => Err(PlanError::InvalidParameter {
-            name: "planner",
-            reason: format!(
-                "unknown planner `{other}` (known: {})",
-                planner_names().join(", ")
-            ),
-        }),
+        other => Err(unknown_planner(other)),
     }
 }
 
@@ -116,7 +194,7 @@ mod tests {
             ("alpha".to_string(), "1".to_string()),
             ("beta".to_string(), "7".to_string()),
         ];
-        for name in ["astar", "dijkstra"] {
+        for name in ["astar", "dijkstra", "theta-star", "lazy-theta-star"] {
             let Err(PlanError::InvalidParameter {
                 name: param,
                 reason,
@@ -130,6 +208,69 @@ mod tests {
                 "{reason}"
             );
         }
+    }
+
+    #[test]
+    fn every_name_has_a_description_and_its_parameter_list() {
+        for name in planner_names() {
+            let d = describe(name).unwrap_or_else(|| panic!("{name} has no description"));
+            assert!(!d.is_empty() && !d.contains('\n'), "{name}: {d:?}");
+            let keys = parameter_names(name).unwrap();
+            // Every listed key is accepted by the planner it is listed for ...
+            for key in keys {
+                let value = match *key {
+                    "heuristic" => "inverse-step",
+                    "turn-angle" => "s-j-t",
+                    "delta-rule" => "fixed",
+                    "weight-cache" => "on-demand",
+                    "dead-end" => "die",
+                    "deposit" => "iteration-best",
+                    "tau-min-rule" => "p-best",
+                    "mmas-restart" => "branching",
+                    "max-steps" => "auto",
+                    k if k.contains("rate") || k.contains("delta") || k == "rho" => "0.5",
+                    k if k.starts_with("epsilon") || k == "dynamic-until" || k == "p-best" => "0.4",
+                    "alpha-offset" => "1.2",
+                    _ => "3",
+                };
+                let value = match *key {
+                    "nonuniform-pheromone"
+                    | "epsilon-greedy"
+                    | "adaptive-exponents"
+                    | "multi-objective-heuristic"
+                    | "dynamic-update"
+                    | "mmas"
+                    | "mmas-init-max"
+                    | "objective-ranking" => "true",
+                    _ => value,
+                };
+                let set = match name {
+                    "ga" => GaConfig::default().set(key, value),
+                    "pso" => PsoConfig::default().set(key, value),
+                    _ => crate::aco::AcoConfig::ieaco().set(key, value),
+                };
+                set.unwrap_or_else(|e| panic!("{name}: {key}={value}: {e}"));
+            }
+            // ... and a key outside the list is refused, naming the planner's parameters.
+            match make_planner(name, &[("no-such-key".into(), "1".into())]) {
+                Err(PlanError::InvalidParameter { reason, .. }) => {
+                    assert!(reason.contains("no-such-key"), "{name}: {reason}");
+                    for key in keys {
+                        assert!(reason.contains(key), "{name}: {reason}");
+                    }
+                }
+                _ => panic!("{name} accepted an unknown key"),
+            }
+        }
+        assert!(describe("s-iaco").is_none());
+        assert!(matches!(
+            parameter_names("s-iaco"),
+            Err(PlanError::InvalidParameter {
+                name: "planner",
+                ..
+            })
+        ));
+        assert_eq!(UNAVAILABLE_SYSTEMS, &["S-IACO"]);
     }
 
     #[test]

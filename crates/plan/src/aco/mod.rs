@@ -20,7 +20,7 @@ pub mod schedule;
 mod ant;
 mod engine;
 mod pheromone;
-mod stats;
+pub(crate) mod stats;
 mod topology;
 
 pub use config::{
