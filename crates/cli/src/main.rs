@@ -29,7 +29,7 @@ struct Cli {
 enum Command {
     /// Plan on a map with one or more planners, once or over seeded runs.
     Plan(plan::PlanArgs),
-    /// List the planner names `--planner` accepts.
+    /// List the planner names `--planner` accepts, each with a one-line description.
     Planners,
     /// Check a planner against every scenario of a MovingAI `.scen` file.
     Movingai(movingai::MovingAiArgs),
@@ -59,7 +59,8 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Planners => {
             for name in antnav_plan::registry::planner_names() {
-                println!("{name}");
+                let about = antnav_plan::registry::describe(name).unwrap_or("");
+                println!("{name:<16} {about}");
             }
             Ok(ExitCode::SUCCESS)
         }

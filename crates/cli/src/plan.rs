@@ -449,7 +449,8 @@ fn print_detail(
     let small = grid.width() <= 160 && grid.height() <= 160;
     if small {
         let mut on_path = vec![false; grid.len()];
-        for &c in &o.path {
+        // The cells the path sweeps (an any-angle path's segments, a grid path's cells).
+        for c in antnav_plan::postprocess::traced_cells(&o.path) {
             on_path[grid.index(c)] = true;
         }
         for y in (0..grid.height()).rev() {
@@ -495,7 +496,7 @@ fn print_detail(
         println!("objective R    {:.4}", m.objective);
     }
     println!("compute time   {:.6} s", compute_time_s);
-    println!("path cells     {}", o.path.len());
+    println!("path points    {}", o.path.len());
     if small {
         let (w, h) = (grid.width(), grid.height());
         let cells: Vec<String> = o
