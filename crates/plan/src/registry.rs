@@ -28,11 +28,13 @@ pub const UNAVAILABLE_SYSTEMS: &[&str] = &["S-IACO"];
 pub const NOT_AVAILABLE: &str = "not available";
 
 /// The names [`make_planner`] accepts, in the order reports list them: the exact and
-/// any-angle searches, the colony presets, then GA and PSO.
+/// any-angle searches, the colony presets, the colony variants the paper compares with, then
+/// GA and PSO.
 pub fn planner_names() -> Vec<&'static str> {
     SEARCH_NAMES
         .iter()
         .chain(crate::aco::PRESET_NAMES)
+        .chain(crate::aco::VARIANT_NAMES)
         .chain(POPULATION_NAMES)
         .copied()
         .collect()
@@ -59,6 +61,12 @@ pub fn describe(planner: &str) -> Option<&'static str> {
         "ieaco-asrank" => {
             "IEACO with AS_rank deposit, MMAS restart, fixed delta (ours, not the paper's)"
         }
+        "iaco" => "IACO (Table 5): IAACO with its adaptive rules off",
+        "iaaco" => {
+            "IAACO (Miao et al. 2021): decaying heuristic, angle guidance, adaptive rho, q0(k)"
+        }
+        "maaco" => "MAACO (Wu et al. 2023): three-candidate set, piecewise q0, adaptive heuristic",
+        "hga-aco" => "HGA-ACO (2021): ACO with a genetic step on each iteration's ant paths",
         "ga" => {
             "genetic algorithm over grid paths: crossover at a shared cell, re-routing mutation"
         }
@@ -71,7 +79,7 @@ pub fn describe(planner: &str) -> Option<&'static str> {
 pub fn parameter_names(planner: &str) -> Result<&'static [&'static str], PlanError> {
     match planner {
         p if SEARCH_NAMES.contains(&p) => Ok(&[]),
-        p if crate::aco::PRESET_NAMES.contains(&p) => Ok(crate::aco::AcoConfig::PARAMETER_NAMES),
+        p if is_colony(p) => Ok(crate::aco::AcoConfig::PARAMETER_NAMES),
         "ga" => Ok(GaConfig::PARAMETER_NAMES),
         "pso" => Ok(PsoConfig::PARAMETER_NAMES),
         other => Err(unknown_planner(other)),
@@ -87,6 +95,11 @@ fn unknown_planner(name: &str) -> PlanError {
             planner_names().join(", ")
         ),
     }
+}
+
+/// True for the names of colony presets and variants.
+fn is_colony(name: &str) -> bool {
+    crate::aco::PRESET_NAMES.contains(&name) || crate::aco::VARIANT_NAMES.contains(&name)
 }
 
 /// The planner called `name`, with `overrides` (`(parameter, value)` pairs) applied.
@@ -121,7 +134,7 @@ pub fn make_planner(
         "pso" => Ok(Box::new(PsoPlanner::new(
             PsoConfig::default().with_overrides(overrides)?,
         )?)),
-        preset if crate::aco::PRESET_NAMES.contains(&preset) => {
+        preset if is_colony(preset) => {
             Ok(Box::new(crate::aco::AcoPlanner::preset(preset, overrides)?))
         }
         other => Err(unknown_planner(other)),
@@ -137,7 +150,7 @@ pub fn make_planner_for(
     overrides: &[(String, String)],
     objective: &crate::metrics::MetricsConfig,
 ) -> Result<Box<dyn Planner>, PlanError> {
-    if crate::aco::PRESET_NAMES.contains(&name) {
+    if is_colony(name) {
         return Ok(Box::new(crate::aco::AcoPlanner::preset_for(
             name, overrides, objective,
         )?));
