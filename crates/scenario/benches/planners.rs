@@ -44,10 +44,13 @@ fn office() -> (OccupancyGrid, GridCoord, GridCoord) {
     (grid, start, goal)
 }
 
+/// Median in ms; NaN when nothing was timed (a filtered-out planner).
 fn median_ms(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    1e3 * if n % 2 == 1 {
+    1e3 * if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
         v[n / 2]
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])

@@ -954,4 +954,20 @@ mod tests {
         c.set("max-steps", "auto").unwrap();
         assert_eq!(c.max_steps, None);
     }
+
+    #[test]
+    fn unknown_parameters_are_refused_with_the_known_ones() {
+        for key in ["ant", "population", "Alpha", ""] {
+            let Err(PlanError::InvalidParameter { name, reason }) =
+                AcoConfig::ieaco().set(key, "1")
+            else {
+                panic!("`{key}` must be refused");
+            };
+            assert_eq!(name, "parameter");
+            assert!(reason.contains(&format!("`{key}`")), "{reason}");
+            for known in AcoConfig::PARAMETER_NAMES {
+                assert!(reason.contains(known), "{reason}");
+            }
+        }
+    }
 }
