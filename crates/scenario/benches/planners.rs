@@ -73,7 +73,14 @@ fn bench(c: &mut Criterion) {
             .warm_up_time(Duration::from_millis(500))
             .measurement_time(Duration::from_secs(3));
         for name in registry::planner_names() {
-            let planner = registry::make_planner(name, &[]).expect("a registered planner");
+            // `ieaco-r` ranks by R and needs calibrated energy constants: named and skipped.
+            let planner = match registry::make_planner(name, &[]) {
+                Ok(p) => p,
+                Err(e) => {
+                    println!("{group_name}/{name}: skipped ({e})");
+                    continue;
+                }
+            };
             let mut times_s = Vec::new();
             let mut seed = 0u64;
             group.bench_function(name, |b| {
