@@ -337,11 +337,13 @@ fn blame_inflation(
     }
 }
 
-/// Minimum clearance of a path, m: the distance from its cell centres to the nearest obstacle
-/// cell centre of the map before inflation (infinite with no obstacle).
+/// Minimum clearance of a path, m: the distance from the centres of the cells it passes through
+/// (an any-angle path's segments included, `traced_cells`) to the nearest obstacle cell centre of
+/// the map before inflation (infinite with no obstacle).
 fn min_clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
-    path.iter()
-        .map(|&c| distance.distance_m(c))
+    antnav_plan::postprocess::traced_cells(path)
+        .into_iter()
+        .map(|c| distance.distance_m(c))
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -841,7 +843,8 @@ fn print_detail(
     let small = grid.width() <= 160 && grid.height() <= 160;
     if small {
         let mut on_path = vec![false; grid.len()];
-        for &c in &o.path {
+        // The cells the path sweeps (an any-angle path's segments, a grid path's cells).
+        for c in antnav_plan::postprocess::traced_cells(&o.path) {
             on_path[grid.index(c)] = true;
         }
         for y in (0..grid.height()).rev() {
@@ -908,7 +911,7 @@ fn print_detail(
         );
     }
     println!("compute time   {:.6} s", record.compute_time_s);
-    println!("path cells     {}", o.path.len());
+    println!("path points    {}", o.path.len());
     if small && !kind.is_metric() {
         let (w, h) = (grid.width(), grid.height());
         let cells: Vec<String> = o

@@ -26,7 +26,7 @@ mod ant;
 mod engine;
 mod local_search;
 mod pheromone;
-mod stats;
+pub(crate) mod stats;
 mod topology;
 
 pub use config::{
