@@ -1,7 +1,8 @@
 //! The colony presets against A* on large grids, one thread (issue 13, "Large grids").
 //!
 //! `cargo run --release -p antnav-scenario --example large_grids -- [--planners a,b,..]
-//! [--seeds N] [--max-steps-factor F] [--skip-worlds] [--skip-movingai]`
+//! [--seeds N] [--max-steps-factor F] [--scenarios N] [--maps a,b,..] [--skip-worlds]
+//! [--skip-movingai]`
 //!
 //! 1. The office and warehouse worlds at their 0.05 m resolution, inflated as `antnav run`
 //!    inflates them (`RunSpec::inflation_m`, the Burger's circumscribed radius plus half a cell
@@ -13,7 +14,8 @@
 //! 2. The 512x512 MovingAI maps random512-10-0, 8room_000 and maze512-32-9 of
 //!    `../shared/bench-data/movingai` (or `$ANTNAV_BENCH_DATA/movingai`; skipped with a note when
 //!    absent, each map skipped with a note when its files are): the last ten scenarios of each
-//!    `.scen` (the longest bucket), no corner cutting (the MovingAI optimum's rule). Per map and
+//!    `.scen` (the longest bucket; `--scenarios N` takes the last N, `--maps` a subset of the
+//!    maps), no corner cutting (the MovingAI optimum's rule). Per map and
 //!    planner: reached count, median gap to the scenario's optimal length, median time.
 //!
 //! The colonies run with their preset parameters (M = 50, K = 100) and the default step cap
@@ -52,6 +54,9 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// Per planner over one world: gaps to A* (%), times (s), reached, turns <= A*'s, plans.
+type Tally = (Vec<f64>, Vec<f64>, usize, usize, usize);
+
 /// One plan: its outcome (or the error text) and its wall-clock time, s.
 struct Timed {
     outcome: Result<PlanOutcome, String>,
@@ -85,10 +90,15 @@ fn plan_once(
     })
 }
 
+/// The three 512x512 maps of the issue.
+const MAPS: [&str; 3] = ["random512-10-0.map", "8room_000.map", "maze512-32-9.map"];
+
 struct Options {
     planners: Vec<String>,
     seeds: u64,
     max_steps_factor: Option<f64>,
+    scenarios: usize,
+    maps: Vec<String>,
     worlds: bool,
     movingai: bool,
 }
@@ -98,6 +108,8 @@ fn parse_args() -> Result<Options, Error> {
         planners: vec!["astar".into(), "ieaco-asrank".into(), "ieaco-ls".into()],
         seeds: 1,
         max_steps_factor: None,
+        scenarios: 10,
+        maps: MAPS.iter().map(|m| m.to_string()).collect(),
         worlds: true,
         movingai: true,
     };
@@ -112,7 +124,16 @@ fn parse_args() -> Result<Options, Error> {
                     .collect()
             }
             "--seeds" => o.seeds = value("--seeds")?.parse()?,
-            "--max-steps-factor" => o.max_steps_factor = Some(value("--max-steps-factor")?.parse()?),
+            "--max-steps-factor" => {
+                o.max_steps_factor = Some(value("--max-steps-factor")?.parse()?)
+            }
+            "--scenarios" => o.scenarios = value("--scenarios")?.parse()?,
+            "--maps" => {
+                o.maps = value("--maps")?
+                    .split(',')
+                    .map(|m| format!("{}.map", m.trim_end_matches(".map")))
+                    .collect()
+            }
             "--skip-worlds" => o.worlds = false,
             "--skip-movingai" => o.movingai = false,
             other => return Err(format!("unknown argument `{other}`").into()),
@@ -144,7 +165,10 @@ fn main() -> Result<(), Error> {
 
 fn worlds(o: &Options, pool: &rayon::ThreadPool) -> Result<(), Error> {
     let robot = antnav_robot::load_urdf_file(&repo("robots/turtlebot3_burger.urdf"))?;
-    for file in ["scenarios/pairs/office.toml", "scenarios/pairs/warehouse.toml"] {
+    for file in [
+        "scenarios/pairs/office.toml",
+        "scenarios/pairs/warehouse.toml",
+    ] {
         let path = repo(file);
         let pairs = PairsFile::from_file(&path)?;
         let world_path = pairs
@@ -157,9 +181,14 @@ fn worlds(o: &Options, pool: &rayon::ThreadPool) -> Result<(), Error> {
             .first()
             .ok_or(format!("{}: no pairs", path.display()))?;
         // The inflation `antnav run` uses for this world and robot.
-        let inflation_m =
-            RunSpec::new(world.clone(), robot.clone(), first.start_m, first.goal_m, "astar")
-                .inflation_m();
+        let inflation_m = RunSpec::new(
+            world.clone(),
+            robot.clone(),
+            first.start_m,
+            first.goal_m,
+            "astar",
+        )
+        .inflation_m();
         let grid = world.planning_grid(inflation_m)?;
         println!(
             "\n## {} ({}x{} cells at {} m, inflated by {:.4} m), {} pairs, one thread, seeds 1..={}\n",
@@ -171,10 +200,11 @@ fn worlds(o: &Options, pool: &rayon::ThreadPool) -> Result<(), Error> {
             pairs.pairs.len(),
             o.seeds
         );
-        println!("| pair | planner | seed | reached | length m | gap to A* % | turns (A*) | time s |");
+        println!(
+            "| pair | planner | seed | reached | length m | gap to A* % | turns (A*) | time s |"
+        );
         println!("|---|---|---:|---|---:|---:|---:|---:|");
-        let mut per_planner: Vec<(Vec<f64>, Vec<f64>, usize, usize, usize)> =
-            vec![(Vec::new(), Vec::new(), 0, 0, 0); o.planners.len()];
+        let mut per_planner: Vec<Tally> = vec![(Vec::new(), Vec::new(), 0, 0, 0); o.planners.len()];
         for pair in &pairs.pairs {
             let cell = |what: &str, p: [f64; 2]| {
                 grid.cell_from_world(p[0], p[1])
@@ -257,7 +287,8 @@ fn astar_clone(t: &Timed) -> Timed {
 
 fn movingai(o: &Options, pool: &rayon::ThreadPool, folder: &Path) -> Result<(), Error> {
     println!(
-        "\n## 512x512 MovingAI maps, last 10 scenarios (longest bucket), no corner cutting, one thread, seeds 1..={}, max-steps {}\n",
+        "\n## 512x512 MovingAI maps, last {} scenarios (longest bucket), no corner cutting, one thread, seeds 1..={}, max-steps {}\n",
+        o.scenarios,
         o.seeds,
         o.max_steps_factor
             .map_or("auto (2 x free cells)".to_string(), |f| format!(
@@ -269,7 +300,7 @@ fn movingai(o: &Options, pool: &rayon::ThreadPool, folder: &Path) -> Result<(), 
     );
     println!("|---|---:|---:|---|---:|---|---:|---:|---:|---:|");
     let mut summary = Vec::new();
-    for map in ["random512-10-0.map", "8room_000.map", "maze512-32-9.map"] {
+    for map in &o.maps {
         let (map_path, scen_path) = (folder.join(map), folder.join(format!("{map}.scen")));
         if !map_path.is_file() || !scen_path.is_file() {
             println!("note: {} or its .scen absent; skipped", map_path.display());
@@ -279,7 +310,7 @@ fn movingai(o: &Options, pool: &rayon::ThreadPool, folder: &Path) -> Result<(), 
         let scen = read_scen(&scen_path)?;
         for planner in &o.planners {
             let (mut gaps, mut times, mut reached, mut n) = (Vec::new(), Vec::new(), 0, 0);
-            for s in scen.iter().rev().take(10) {
+            for s in scen.iter().rev().take(o.scenarios) {
                 let overrides = match (planner.as_str(), o.max_steps_factor) {
                     ("astar", _) | (_, None) => Vec::new(),
                     (_, Some(f)) => vec![(
@@ -318,7 +349,14 @@ fn movingai(o: &Options, pool: &rayon::ThreadPool, folder: &Path) -> Result<(), 
                     }
                 }
             }
-            summary.push((map, planner.clone(), reached, n, median(gaps), median(times)));
+            summary.push((
+                map,
+                planner.clone(),
+                reached,
+                n,
+                median(gaps),
+                median(times),
+            ));
         }
     }
     println!("\n| map | planner | reached | median gap to optimum % | median time s |");
