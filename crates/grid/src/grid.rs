@@ -30,6 +30,13 @@ impl GridCoord {
     }
 }
 
+/// `grid (x, y)`: column from the left, row from the bottom, so a printed cell names its frame.
+impl std::fmt::Display for GridCoord {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "grid ({}, {})", self.x, self.y)
+    }
+}
+
 /// Where the grid's lower-left corner sits in the world frame (`world_from_grid`), as in a ROS
 /// map_server YAML `origin: [x, y, yaw]`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -263,6 +270,11 @@ pub(crate) fn grid_from_ascii(rows: &[&str], resolution_m: f64) -> OccupancyGrid
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_printed_cell_names_its_frame() {
+        assert_eq!(GridCoord::new(0, 19).to_string(), "grid (0, 19)");
+    }
 
     #[test]
     fn rows_top_first_put_the_first_row_at_the_top() {

@@ -188,7 +188,7 @@ fn main() {
                 .map(|o| o.length_m)
                 .ok();
             println!(
-                "\n{} ({}x{}, {:?} -> {:?}), {rule}, Dijkstra optimum {}",
+                "\n{} ({}x{}, {} -> {}, row 0 at the bottom), {rule}, Dijkstra optimum {}",
                 case.name,
                 case.grid.width(),
                 case.grid.height(),

@@ -458,7 +458,7 @@ fn main() {
                 .map(|o| o.length_m)
                 .ok();
             println!(
-                "## {} ({}x{}, {:?} -> {:?}), {rule}: Dijkstra optimum {}\n",
+                "## {} ({}x{}, {} -> {}, row 0 at the bottom), {rule}: Dijkstra optimum {}\n",
                 case.name,
                 case.grid.width(),
                 case.grid.height(),
