@@ -754,7 +754,7 @@ fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
         args.runs, args.seed
     );
     println!(
-        "{:<14} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
+        "{:<15} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
         "planner",
         "best_m",
         "mean_m",
@@ -784,7 +784,7 @@ fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
         let has_iterations = c.is_some() || st.is_some() || s.never_settled > 0;
         let dash = |x: String| if has_iterations { x } else { "–".into() };
         println!(
-            "{:<14} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
+            "{:<15} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
             s.planner,
             f(l.map(|x| x.best), 3),
             f(l.map(|x| x.mean), 3),

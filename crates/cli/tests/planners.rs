@@ -76,7 +76,7 @@ fn plan_runs_the_new_planners_and_checks_their_parameters() {
     for name in ["theta-star", "lazy-theta-star", "ga", "pso"] {
         assert!(
             out.lines()
-                .any(|l| l.starts_with(name) && l.contains("100%")),
+                .any(|l| l.starts_with(name) && l.contains(" 2/2 ")),
             "{name} missing: {out}"
         );
     }
@@ -141,7 +141,7 @@ fn run_drives_an_any_angle_plan() {
             "--start",
             "0.3,0.3,0deg",
             "--goal",
-            "2.2,2.2,1.5708",
+            "2.2,2.2,1.5708rad",
             "--planner",
             planner,
             "--format",
@@ -152,4 +152,27 @@ fn run_drives_an_any_angle_plan() {
         assert_eq!(v["outcome"], "reached", "{planner}");
         assert_eq!(v["contacts"], 0, "{planner}");
     }
+}
+
+#[test]
+fn strict_set_accepts_the_colony_variants_own_options() {
+    let map = repo("worlds/sim1_traps_20x20.txt");
+    let o = antnav(&[
+        "plan",
+        "--map",
+        &map,
+        "--start-cell",
+        "1",
+        "--goal-cell",
+        "400",
+        "--planner",
+        "iaaco",
+        "--set",
+        "iaaco:q0-rule=fixed",
+        "--set",
+        "iaaco:iterations=3",
+        "--set",
+        "ants=5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
 }

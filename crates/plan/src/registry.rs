@@ -82,7 +82,7 @@ pub fn describe(planner: &str) -> Option<&'static str> {
 pub fn parameter_names(planner: &str) -> Result<&'static [&'static str], PlanError> {
     match planner {
         p if SEARCH_NAMES.contains(&p) => Ok(&[]),
-        p if is_colony(p) => Ok(crate::aco::AcoConfig::PARAMETER_NAMES),
+        p if is_colony(p) => Ok(crate::aco::AcoConfig::all_parameter_names()),
         "ga" => Ok(GaConfig::PARAMETER_NAMES),
         "pso" => Ok(PsoConfig::PARAMETER_NAMES),
         other => Err(unknown_planner(other)),
@@ -198,21 +198,26 @@ mod tests {
         // key itself, so `?` tells the two apart without a valid value per key.
         for name in planner_names() {
             let keys = parameter_names(name).unwrap();
+            let set = |key: &str, value: &str| match name {
+                "ga" => GaConfig::default().set(key, value),
+                "pso" => PsoConfig::default().set(key, value),
+                _ => crate::aco::AcoConfig::ieaco().set(key, value),
+            };
             for key in keys {
-                let mut config = crate::aco::AcoConfig::ieaco();
-                match config.set(key, "?") {
+                match set(key, "?") {
                     Err(PlanError::InvalidParameter { name: param, .. }) => {
                         assert_eq!(param, *key, "{name}: listed key `{key}` is not accepted")
                     }
                     other => panic!("{name}: `{key}=?` gave {other:?}"),
                 }
             }
-            let mut config = crate::aco::AcoConfig::ieaco();
-            let Err(PlanError::InvalidParameter { name: param, .. }) = config.set("no-such", "1")
-            else {
-                panic!("an unlisted key must be rejected");
+            if keys.is_empty() {
+                continue;
+            }
+            let Err(PlanError::InvalidParameter { name: param, .. }) = set("no-such", "1") else {
+                panic!("{name}: an unlisted key must be rejected");
             };
-            assert_eq!(param, "parameter");
+            assert_eq!(param, "parameter", "{name}");
         }
         assert!(parameter_names("ieaco").unwrap().contains(&"ants"));
         assert!(parameter_names("astar").unwrap().is_empty());
@@ -260,8 +265,12 @@ mod tests {
             let d = describe(name).unwrap_or_else(|| panic!("{name} has no description"));
             assert!(!d.is_empty() && !d.contains('\n'), "{name}: {d:?}");
             let keys = parameter_names(name).unwrap();
-            // Every listed key is accepted by the planner it is listed for ...
+            // Every listed key is accepted by the planner it is listed for (the colony variants'
+            // options, whose values differ key by key, are checked in `aco::variants`) ...
             for key in keys {
+                if crate::aco::VariantConfig::PARAMETER_NAMES.contains(key) {
+                    continue;
+                }
                 let value = match *key {
                     "heuristic" => "inverse-step",
                     "turn-angle" => "s-j-t",
@@ -272,6 +281,8 @@ mod tests {
                     "tau-min-rule" => "p-best",
                     "mmas-restart" => "branching",
                     "max-steps" => "auto",
+                    "delta-at" => "current",
+                    "local-search-scope" => "final",
                     k if k.contains("rate") || k.contains("delta") || k == "rho" => "0.5",
                     k if k.starts_with("epsilon") || k == "dynamic-until" || k == "p-best" => "0.4",
                     "alpha-offset" => "1.2",

@@ -166,7 +166,7 @@ impl RunSummary {
     /// The header of [`RunSummary::row`].
     pub fn header() -> String {
         format!(
-            "{:<12} {:>8} {:>8} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>5} | {:>5} {:>6} {:>5} {:>9}",
+            "{:<15} {:>8} {:>8} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>5} | {:>5} {:>6} {:>5} {:>9}",
             "planner",
             "optimal",
             "mean",
@@ -194,7 +194,7 @@ impl RunSummary {
         let c = self.convergence_best_so_far;
         let s = self.convergence_settled;
         format!(
-            "{:<12} {:>8} {:>8} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>5} | {:>5} {:>5.0}% {:>5} {:>9}",
+            "{:<15} {:>8} {:>8} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>5} | {:>5} {:>5.0}% {:>5} {:>9}",
             self.planner,
             f(l.map(|x| x.best), 3),
             f(l.map(|x| x.mean), 3),

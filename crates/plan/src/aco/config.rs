@@ -516,12 +516,15 @@ impl AcoConfig {
 
     /// Every parameter name [`AcoConfig::set`] accepts: [`AcoConfig::PARAMETER_NAMES`], then
     /// the variants' options ([`VariantConfig::PARAMETER_NAMES`]).
-    pub fn all_parameter_names() -> Vec<&'static str> {
-        Self::PARAMETER_NAMES
-            .iter()
-            .chain(VariantConfig::PARAMETER_NAMES)
-            .copied()
-            .collect()
+    pub fn all_parameter_names() -> &'static [&'static str] {
+        static ALL: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
+            AcoConfig::PARAMETER_NAMES
+                .iter()
+                .chain(VariantConfig::PARAMETER_NAMES)
+                .copied()
+                .collect()
+        });
+        &ALL
     }
 
     /// Sets the parameter `key` (as the CLI spells it) from text.
