@@ -403,11 +403,14 @@ fn display_name(path: &Path) -> String {
 }
 
 fn describe_pose(pose: &Isometry2<f64>) -> String {
+    // Values that round to zero print as 0 (and `+ 0.0` clears the sign of -0.0), so a straight
+    // drive does not end at "-0.0°".
+    let or_zero = |v: f64| if v.abs() < 5e-4 { 0.0 } else { v };
     format!(
         "({:.3} m, {:.3} m, {:.1}°)",
-        pose.translation.x,
-        pose.translation.y,
-        pose.rotation.angle().to_degrees()
+        or_zero(pose.translation.x) + 0.0,
+        or_zero(pose.translation.y) + 0.0,
+        or_zero(pose.rotation.angle().to_degrees()) + 0.0
     )
 }
 
