@@ -4,14 +4,10 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn antnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_antnav"))
-        .args(args)
-        .output()
-        .expect("the antnav binary runs")
-}
+mod common;
+use common::{antnav, stderr};
 
 /// Writes `text` to a fresh file named `name` in a per-test temporary directory.
 fn fixture(test: &str, name: &str, text: &str) -> PathBuf {
@@ -20,10 +16,6 @@ fn fixture(test: &str, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// `antnav plan --map MAP` followed by `rest`.

@@ -8,13 +8,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{repo, stderr};
 
 fn drive(rest: &[&str]) -> Output {
     let robot = repo("robots/turtlebot3_burger.urdf");
@@ -24,10 +19,6 @@ fn drive(rest: &[&str]) -> Output {
         .args(&args)
         .output()
         .expect("the antnav binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn out_dir(test: &str) -> PathBuf {

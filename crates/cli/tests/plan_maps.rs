@@ -9,29 +9,13 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::{antnav, repo, stderr};
 
 use antnav_scenario::plots::{colour, svg_polylines};
 use serde_json::Value;
-
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
-
-fn antnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_antnav"))
-        .args(args)
-        .output()
-        .expect("the antnav binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn json(o: &Output) -> Value {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(o));

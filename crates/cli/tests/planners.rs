@@ -5,29 +5,10 @@
 // Test code: a failed unwrap is a failed test, with its message.
 #![allow(clippy::unwrap_used)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::{antnav, repo, text};
 
 use antnav_plan::registry;
-
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
-
-fn antnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_antnav"))
-        .args(args)
-        .output()
-        .expect("the antnav binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 #[test]
 fn planners_lists_every_name_with_its_description() {

@@ -4,16 +4,10 @@
 // Test code: a failed unwrap is a failed test, with its message.
 #![allow(clippy::unwrap_used)]
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{repo, stderr};
 
 fn run(rest: &[&str]) -> Output {
     let lab = repo("worlds/lab_2p5m.toml");
@@ -23,10 +17,6 @@ fn run(rest: &[&str]) -> Output {
         .args(&args)
         .output()
         .expect("the antnav binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The keys of `RunResult`, which `antnav run --format json` prints and scripts rely on.
