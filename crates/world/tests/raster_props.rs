@@ -7,7 +7,7 @@
 mod common;
 
 use antnav_grid::CellState;
-use antnav_world::{Bounds, Shape, TOUCH_TOLERANCE_M, World, rasterise};
+use antnav_world::{Bounds, Shape, TOUCH_TOLERANCE_M, World, WorldError, rasterise};
 use common::{Square, point_shape_distance, square_shape_gap};
 use nalgebra::{Point2, Vector2};
 use proptest::prelude::*;
@@ -61,9 +61,21 @@ fn place(shape: Shape, offset: Vector2<f64>, resolution_m: f64, snap: bool) -> S
             half_extents_m: Vector2::new(len(half_extents_m.x), len(half_extents_m.y)),
             yaw_rad,
         },
-        Shape::Polygon { vertices_m } => Shape::Polygon {
-            vertices_m: vertices_m.into_iter().map(p).collect(),
-        },
+        Shape::Polygon { vertices_m } => {
+            // Snapping can land neighbouring vertices on one point: keep one of them.
+            let mut snapped_m: Vec<Point2<f64>> = Vec::with_capacity(vertices_m.len());
+            for q in vertices_m.into_iter().map(p) {
+                if snapped_m.last() != Some(&q) {
+                    snapped_m.push(q);
+                }
+            }
+            while snapped_m.len() > 1 && snapped_m.first() == snapped_m.last() {
+                snapped_m.pop();
+            }
+            Shape::Polygon {
+                vertices_m: snapped_m,
+            }
+        }
     }
 }
 
@@ -134,9 +146,19 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
-    fn rasterised_cells_agree_with_the_shapes((world, _snapped) in arb_world()) {
+    fn rasterised_cells_agree_with_the_shapes((world, snapped) in arb_world()) {
         let resolution_m = world.resolution_m;
-        let grid = rasterise(&world, resolution_m).unwrap();
+        let grid = match rasterise(&world, resolution_m) {
+            Ok(grid) => grid,
+            // Snapping a star-shaped polygon to half cells can fold it (fewer than three
+            // vertices, collinear or crossing edges); the rasteriser refuses such a shape by
+            // name, which is its contract, so the case is drawn again.
+            Err(WorldError::Obstacle { .. }) if snapped => {
+                prop_assume!(false);
+                unreachable!()
+            }
+            Err(e) => panic!("an unsnapped world must rasterise: {e}"),
+        };
         let half_diagonal_m = resolution_m * std::f64::consts::SQRT_2 / 2.0;
         for i in 0..grid.len() {
             let c = grid.coord(i);
