@@ -157,15 +157,17 @@ pub(crate) struct LocalSearchScratch {
     pos: Vec<u32>,
     /// Per cell of the window's box: the best distance so far (cells).
     dist: Vec<f64>,
-    /// Per cell of the window's box: the box index of its predecessor (`u32::MAX`: none).
-    parent: Vec<u32>,
+    /// Per cell of the window's box: the move from its predecessor (`u8::MAX`: none).
+    parent_dir: Vec<u8>,
+    /// Per cell of the window's box: its allowed moves that stay in the box.
+    moves: Vec<u8>,
     /// `(distance bits, box index)`: box indices are row-major like cell indices, so the
     /// order of the queue is that of `(distance, cell)`.
     heap: BinaryHeap<Reverse<(u64, u32)>>,
     cells: Vec<u32>,
     segment: Vec<u32>,
     segment_dirs: Vec<u8>,
-    windows: Memo,
+    boxes: BoxMemo,
 }
 
 /// What one iteration does with a walk.
@@ -394,8 +396,110 @@ pub(crate) fn shorten(
     changed
 }
 
+/// The bounding box of a window's cells grown by one cell (clipped to the map), inclusive.
+#[derive(Debug, Clone, Copy)]
+struct WindowBox {
+    x0: usize,
+    y0: usize,
+    x1: usize,
+    y1: usize,
+}
+
+impl WindowBox {
+    fn of(topo: &Topology, segment: &[u32]) -> Self {
+        let w = topo.width;
+        let h = topo.cells / w;
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        for &c in segment {
+            let (x, y) = (c as usize % w, c as usize / w);
+            x0 = x0.min(x);
+            y0 = y0.min(y);
+            x1 = x1.max(x);
+            y1 = y1.max(y);
+        }
+        Self {
+            x0: x0.saturating_sub(1),
+            y0: y0.saturating_sub(1),
+            x1: (x1 + 1).min(w - 1),
+            y1: (y1 + 1).min(h - 1),
+        }
+    }
+}
+
+/// What a window search has learnt about the shortest path between two cells in a box.
+#[derive(Debug, Clone, Copy)]
+struct BoxEntry {
+    /// `[a, b, x0, y0, x1, y1]`.
+    key: [u32; 6],
+    /// With `path`: the shortest distance (cells; infinite when `b` cannot be reached in the
+    /// box). Without: a lower bound on it (the search stopped once no path could beat the
+    /// segment it was asked about).
+    dist: f64,
+    /// The shortest path's cells and moves in the memo's arenas: `(cells start, cells, moves
+    /// start)`.
+    path: Option<(u32, u32, u32)>,
+}
+
+/// Window outcomes keyed by their ends and box: the shortest path within a box does not
+/// depend on the segment that asked for it, so segments with the same ends and box share
+/// one search.
+#[derive(Debug, Default)]
+struct BoxMemo {
+    slots: HashMap<u64, BoxEntry, BuildHasherDefault<PassThrough>>,
+    cells: Vec<u32>,
+    dirs: Vec<u8>,
+}
+
+impl BoxMemo {
+    fn get(&self, h: u64, key: &[u32; 6]) -> Option<BoxEntry> {
+        self.slots.get(&h).filter(|e| &e.key == key).copied()
+    }
+
+    /// Stores what a search found (another key with the same hash is replaced), emptying
+    /// the memo first when its arenas are full.
+    fn insert(&mut self, h: u64, key: [u32; 6], dist: f64, path: Option<(&[u32], &[u8])>) {
+        let added = path.map_or(0, |(c, _)| c.len());
+        if self.cells.len() + added > MEMO_MAX_CELLS || self.slots.len() >= MEMO_MAX_CELLS {
+            self.slots.clear();
+            self.cells.clear();
+            self.dirs.clear();
+        }
+        let path = path.map(|(c, d)| {
+            let (c0, d0) = (self.cells.len() as u32, self.dirs.len() as u32);
+            self.cells.extend_from_slice(c);
+            self.dirs.extend_from_slice(d);
+            (c0, c.len() as u32, d0)
+        });
+        self.slots.insert(h, BoxEntry { key, dist, path });
+    }
+}
+
+/// The moves whose column change is `dx` and those whose row change is `dy`, as masks.
+const fn moves_with(dx: Option<i64>, dy: Option<i64>) -> u8 {
+    let mut mask = 0u8;
+    let mut d = 0;
+    while d < 8 {
+        let m = &MOVES[d];
+        let hit = match (dx, dy) {
+            (Some(x), _) => m.dx == x,
+            (_, Some(y)) => m.dy == y,
+            _ => false,
+        };
+        if hit {
+            mask |= 1 << d;
+        }
+        d += 1;
+    }
+    mask
+}
+const WEST: u8 = moves_with(Some(-1), None);
+const EAST: u8 = moves_with(Some(1), None);
+const SOUTH: u8 = moves_with(None, Some(-1));
+const NORTH: u8 = moves_with(None, Some(1));
+
 /// Replaces `cells[i..=j]` by the shortest path between its ends in their bounding box grown
-/// by one cell, when that is shorter; the outcome of a segment met before comes from the memo.
+/// by one cell, when that is shorter; what a search of the same ends and box found before
+/// comes from the memo.
 fn improve_window(
     topo: &Topology,
     walk: &mut AntWalk,
@@ -408,69 +512,92 @@ fn improve_window(
     if current <= octile(topo, a, b) + EPS {
         return false;
     }
-    let h = hash_cells(&walk.cells[i..=j]);
-    if let Some(outcome) = s.windows.get(h, &walk.cells[i..=j]) {
-        let Some((cells, dirs)) = outcome else {
-            return false;
-        };
-        walk.cells.splice(i..=j, cells.iter().copied());
-        walk.dirs.splice(i..j, dirs.iter().copied());
-        return true;
+    let bx = WindowBox::of(topo, &walk.cells[i..=j]);
+    let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
+    let h = hash_cells(&key);
+    let entry = match s.boxes.get(h, &key) {
+        // A bound that already rules out a shorter path, or the shortest path itself.
+        Some(e) if e.path.is_some() || e.dist + EPS >= current => e,
+        _ => {
+            search_window(topo, a, b, bx, current, s);
+            match s.boxes.get(h, &key) {
+                Some(e) => e,
+                None => return false,
+            }
+        }
+    };
+    match entry.path {
+        Some((c0, cn, d0)) if entry.dist + EPS < current => {
+            let (c0, cn, d0) = (c0 as usize, cn as usize, d0 as usize);
+            let (cells, dirs) = (&s.boxes.cells[c0..c0 + cn], &s.boxes.dirs[d0..d0 + cn - 1]);
+            walk.cells.splice(i..=j, cells.iter().copied());
+            walk.dirs.splice(i..j, dirs.iter().copied());
+            true
+        }
+        _ => false,
     }
-    let found = search_window(topo, &walk.cells[i..=j], current, s);
-    if found {
-        s.windows.insert(
-            h,
-            &walk.cells[i..=j],
-            Some((&s.segment[..], &s.segment_dirs[..])),
-        );
-        walk.cells.splice(i..=j, s.segment.iter().copied());
-        walk.dirs.splice(i..j, s.segment_dirs.iter().copied());
-    } else {
-        s.windows.insert(h, &walk.cells[i..=j], None);
-    }
-    found
 }
 
-/// Dijkstra from the first to the last cell of `segment` in the segment's bounding box grown
-/// by one cell; true, with the path in `s.segment` and its moves in `s.segment_dirs`, when it
-/// is shorter than `current` (cells).
+/// Dijkstra from `a` to `b` in the box `bx`, stopping as soon as no path can be shorter than
+/// `current` (cells); what it learns goes into the memo under `[a, b, box]`.
+///
+/// The queue is ordered by `(distance, box index)`, box indices being row-major like cell
+/// indices, and a cell's predecessor is replaced only by a shorter distance (by more than
+/// `EPS`): so a cell's predecessor depends on the box alone, never on `current`, and a
+/// stored path answers every later segment with the same ends and box.
 fn search_window(
     topo: &Topology,
-    segment: &[u32],
+    a: u32,
+    b: u32,
+    bx: WindowBox,
     current: f64,
     s: &mut LocalSearchScratch,
-) -> bool {
-    let (a, b) = (segment[0], segment[segment.len() - 1]);
+) {
     let w = topo.width;
-    let h = topo.cells / w;
-    let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
-    for &c in segment {
-        let (x, y) = (c as usize % w, c as usize / w);
-        x0 = x0.min(x);
-        y0 = y0.min(y);
-        x1 = x1.max(x);
-        y1 = y1.max(y);
-    }
-    let (x0, y0) = (x0.saturating_sub(1), y0.saturating_sub(1));
-    let (x1, y1) = ((x1 + 1).min(w - 1), (y1 + 1).min(h - 1));
-    let (bw, bh) = (x1 - x0 + 1, y1 - y0 + 1);
+    let (bw, bh) = (bx.x1 - bx.x0 + 1, bx.y1 - bx.y0 + 1);
     let n = bw * bh;
-    let origin = y0 * w + x0;
-    // Box index of a cell of the box, and the cell of a box index.
+    let origin = bx.y0 * w + bx.x0;
     let local = |c: u32| -> usize {
         let (x, y) = (c as usize % w, c as usize / w);
-        (y - y0) * bw + (x - x0)
+        (y - bx.y0) * bw + (x - bx.x0)
     };
-    let global = |l: usize| -> u32 { (origin + (l / bw) * w + l % bw) as u32 };
+    // Per box cell, its allowed moves that stay in the box.
+    s.moves.clear();
+    for y in 0..bh {
+        let row = &topo.allowed[origin + y * w..origin + y * w + bw];
+        let mut edge = 0u8;
+        if y == 0 {
+            edge |= SOUTH;
+        }
+        if y + 1 == bh {
+            edge |= NORTH;
+        }
+        for (x, &m) in row.iter().enumerate() {
+            let mut out = edge;
+            if x == 0 {
+                out |= WEST;
+            }
+            if x + 1 == bw {
+                out |= EAST;
+            }
+            s.moves.push(m & !out);
+        }
+    }
+    let offset: [isize; 8] =
+        std::array::from_fn(|d| MOVES[d].dx as isize + MOVES[d].dy as isize * bw as isize);
     s.dist.clear();
     s.dist.resize(n, f64::INFINITY);
-    s.parent.clear();
-    s.parent.resize(n, u32::MAX);
+    s.parent_dir.clear();
+    s.parent_dir.resize(n, u8::MAX);
     s.heap.clear();
     let (la, lb) = (local(a), local(b));
+    let h = {
+        let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
+        (hash_cells(&key), key)
+    };
     s.dist[la] = 0.0;
     s.heap.push(Reverse((0, la as u32)));
+    let mut reached = false;
     while let Some(Reverse((dbits, lc))) = s.heap.pop() {
         let lc = lc as usize;
         let d = f64::from_bits(dbits);
@@ -478,55 +605,51 @@ fn search_window(
             continue;
         }
         if lc == lb {
+            reached = true;
             break;
         }
         // Queue order is distance order: nothing popped later reaches `b` shorter than
-        // `current`, so the outcome is already known (no change).
+        // `current`; `d` is a lower bound on the distance to `b`.
         if d + EPS >= current {
-            return false;
+            s.boxes.insert(h.0, h.1, d, None);
+            return;
         }
-        let (lx, ly) = ((lc % bw) as isize, (lc / bw) as isize);
-        let mut allowed = topo.allowed[global(lc) as usize];
+        let mut allowed = s.moves[lc];
         while allowed != 0 {
             let dir = allowed.trailing_zeros() as usize;
             allowed &= allowed - 1;
-            let m = &MOVES[dir];
-            let (nx, ny) = (lx + m.dx as isize, ly + m.dy as isize);
-            if nx < 0 || ny < 0 || nx >= bw as isize || ny >= bh as isize {
-                continue;
-            }
-            let ln = ny as usize * bw + nx as usize;
+            let ln = (lc as isize + offset[dir]) as usize;
             let nd = d + step_cost(dir);
             if nd + EPS < s.dist[ln] {
                 s.dist[ln] = nd;
-                s.parent[ln] = lc as u32;
+                s.parent_dir[ln] = dir as u8;
                 // Non-negative f64s order like their bits.
                 s.heap.push(Reverse((nd.to_bits(), ln as u32)));
             }
         }
     }
-    if s.dist[lb] + EPS >= current {
-        return false;
+    if !reached {
+        s.boxes.insert(h.0, h.1, f64::INFINITY, None);
+        return;
     }
     s.segment.clear();
+    s.segment_dirs.clear();
     let mut l = lb;
     while l != la {
-        s.segment.push(global(l));
-        l = s.parent[l] as usize;
-        if l == u32::MAX as usize {
-            return false;
-        }
+        s.segment.push((origin + (l / bw) * w + l % bw) as u32);
+        let dir = s.parent_dir[l];
+        s.segment_dirs.push(dir);
+        l = (l as isize - offset[dir as usize & 7]) as usize;
     }
     s.segment.push(a);
     s.segment.reverse();
-    s.segment_dirs.clear();
-    for k in 1..s.segment.len() {
-        match dir_between(topo, s.segment[k - 1], s.segment[k]) {
-            Some(d) => s.segment_dirs.push(d),
-            None => return false,
-        }
-    }
-    true
+    s.segment_dirs.reverse();
+    let (cells, dirs) = (
+        std::mem::take(&mut s.segment),
+        std::mem::take(&mut s.segment_dirs),
+    );
+    s.boxes.insert(h.0, h.1, s.dist[lb], Some((&cells, &dirs)));
+    (s.segment, s.segment_dirs) = (cells, dirs);
 }
 
 /// Cuts the loops of a path (a cell visited twice keeps its first visit and drops the loop
@@ -704,8 +827,7 @@ mod tests {
         };
         s.dist.clear();
         s.dist.resize(n, f64::INFINITY);
-        s.parent.clear();
-        s.parent.resize(n, u32::MAX);
+        let mut parent = vec![u32::MAX; n];
         s.heap.clear();
         let (Some(la), Some(lb)) = (local(a), local(b)) else {
             return false;
@@ -730,7 +852,7 @@ mod tests {
                 let nd = d + step_cost(dir);
                 if nd + EPS < s.dist[ln] {
                     s.dist[ln] = nd;
-                    s.parent[ln] = c;
+                    parent[ln] = c;
                     s.heap.push(Reverse((nd.to_bits(), nb)));
                 }
             }
@@ -743,7 +865,7 @@ mod tests {
         while c != a {
             segment.push(c);
             let Some(lc) = local(c) else { return false };
-            c = s.parent[lc];
+            c = parent[lc];
             if c == u32::MAX {
                 return false;
             }
