@@ -19,12 +19,17 @@
 //! - [`LocalSearch`] keeps, over the iterations of one plan, the outcome of every path it has
 //!   shortened (late in a run most ants walk the same few paths), and within an iteration
 //!   shortens a path that several ants walked once;
-//! - each worker's [`LocalSearchScratch`] keeps the outcome of every window it has searched
-//!   (a window met again, in a later pass or on another ant's path, costs a look-up).
+//! - each worker's [`LocalSearchScratch`] keeps what every window search found, keyed by the
+//!   window's two ends and its box: the shortest path within a box does not depend on the
+//!   segment that asked, so another segment with the same ends and box (in a later pass, or
+//!   on another ant's path) costs a look-up. A search that stopped early (no path could beat
+//!   its segment) leaves a lower bound, which answers every segment no longer than it.
 //!
-//! Memos are keyed by a hash of the cells and confirmed by comparing the cells in full; each is
-//! emptied when it holds [`MEMO_MAX_CELLS`] cells. The window search works on arrays of the
-//! window's box (a few hundred cells) and allocates nothing once its buffers have grown.
+//! The path memo is keyed by a hash of the cells and confirmed by comparing the cells in full,
+//! the window memo by its ends and box; each is emptied when it holds [`MEMO_MAX_CELLS`]
+//! cells. The window search works on arrays of the window's box (a few hundred cells: the
+//! allowed moves that stay in the box, built once per search, so a neighbour costs no
+//! division or bounds test) and allocates nothing once its buffers have grown.
 //!
 //! `local-search-scope = iteration-best` shortens only the [`BEST_ANTS`] shortest successful
 //! paths of each iteration (ties: the lower ant index), a cheaper scope than every ant.
@@ -161,9 +166,9 @@ pub(crate) struct LocalSearchScratch {
     parent_dir: Vec<u8>,
     /// Per cell of the window's box: its allowed moves that stay in the box.
     moves: Vec<u8>,
-    /// `(distance bits, box index)`: box indices are row-major like cell indices, so the
+    /// `distance bits << 32 | box index`: box indices are row-major like cell indices, so the
     /// order of the queue is that of `(distance, cell)`.
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    heap: BinaryHeap<Reverse<u128>>,
     cells: Vec<u32>,
     segment: Vec<u32>,
     segment_dirs: Vec<u8>,
@@ -344,16 +349,6 @@ fn step_cost(dir: usize) -> f64 {
     }
 }
 
-/// The octile distance between two cells (cells): a lower bound on any path between them.
-fn octile(topo: &Topology, a: u32, b: u32) -> f64 {
-    let w = topo.width as i64;
-    let (ax, ay) = (a as i64 % w, a as i64 / w);
-    let (bx, by) = (b as i64 % w, b as i64 / w);
-    let (dx, dy) = ((ax - bx).abs(), (ay - by).abs());
-    let (lo, hi) = (dx.min(dy), dx.max(dy));
-    lo as f64 * std::f64::consts::SQRT_2 + (hi - lo) as f64
-}
-
 /// The direction of the allowed move `a → b`, if there is one.
 fn dir_between(topo: &Topology, a: u32, b: u32) -> Option<u8> {
     let row = &topo.neighbours[a as usize * 8..a as usize * 8 + 8];
@@ -403,27 +398,6 @@ struct WindowBox {
     y0: usize,
     x1: usize,
     y1: usize,
-}
-
-impl WindowBox {
-    fn of(topo: &Topology, segment: &[u32]) -> Self {
-        let w = topo.width;
-        let h = topo.cells / w;
-        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
-        for &c in segment {
-            let (x, y) = (c as usize % w, c as usize / w);
-            x0 = x0.min(x);
-            y0 = y0.min(y);
-            x1 = x1.max(x);
-            y1 = y1.max(y);
-        }
-        Self {
-            x0: x0.saturating_sub(1),
-            y0: y0.saturating_sub(1),
-            x1: (x1 + 1).min(w - 1),
-            y1: (y1 + 1).min(h - 1),
-        }
-    }
 }
 
 /// What a window search has learnt about the shortest path between two cells in a box.
@@ -508,11 +482,31 @@ fn improve_window(
     s: &mut LocalSearchScratch,
 ) -> bool {
     let (a, b) = (walk.cells[i], walk.cells[j]);
-    let current: f64 = walk.dirs[i..j].iter().map(|&d| step_cost(d as usize)).sum();
-    if current <= octile(topo, a, b) + EPS {
+    // The segment's length and box from its moves (cells[k + 1] = cells[k] + move dirs[k]):
+    // no division per cell.
+    let (mut current, mut x, mut y) = (0.0f64, 0i64, 0i64);
+    let (mut lo_x, mut lo_y, mut hi_x, mut hi_y) = (0i64, 0i64, 0i64, 0i64);
+    for &d in &walk.dirs[i..j] {
+        let m = &MOVES[d as usize & 7];
+        current += step_cost(d as usize);
+        (x, y) = (x + m.dx, y + m.dy);
+        (lo_x, hi_x) = (lo_x.min(x), hi_x.max(x));
+        (lo_y, hi_y) = (lo_y.min(y), hi_y.max(y));
+    }
+    let (dx, dy) = (x.abs(), y.abs());
+    let (lo, hi) = (dx.min(dy), dx.max(dy));
+    // The octile distance between the ends: no path between them is shorter.
+    if current <= lo as f64 * std::f64::consts::SQRT_2 + (hi - lo) as f64 + EPS {
         return false;
     }
-    let bx = WindowBox::of(topo, &walk.cells[i..=j]);
+    let (w, h) = (topo.width as i64, (topo.cells / topo.width) as i64);
+    let (ax, ay) = (a as i64 % w, a as i64 / w);
+    let bx = WindowBox {
+        x0: (ax + lo_x - 1).max(0) as usize,
+        y0: (ay + lo_y - 1).max(0) as usize,
+        x1: (ax + hi_x + 1).min(w - 1) as usize,
+        y1: (ay + hi_y + 1).min(h - 1) as usize,
+    };
     let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
     let h = hash_cells(&key);
     let entry = match s.boxes.get(h, &key) {
@@ -596,11 +590,11 @@ fn search_window(
         (hash_cells(&key), key)
     };
     s.dist[la] = 0.0;
-    s.heap.push(Reverse((0, la as u32)));
+    s.heap.push(Reverse(la as u128));
     let mut reached = false;
-    while let Some(Reverse((dbits, lc))) = s.heap.pop() {
-        let lc = lc as usize;
-        let d = f64::from_bits(dbits);
+    while let Some(Reverse(key)) = s.heap.pop() {
+        let lc = key as u32 as usize;
+        let d = f64::from_bits((key >> 32) as u64);
         if d > s.dist[lc] {
             continue;
         }
@@ -624,7 +618,8 @@ fn search_window(
                 s.dist[ln] = nd;
                 s.parent_dir[ln] = dir as u8;
                 // Non-negative f64s order like their bits.
-                s.heap.push(Reverse((nd.to_bits(), ln as u32)));
+                s.heap
+                    .push(Reverse(u128::from(nd.to_bits()) << 32 | ln as u128));
             }
         }
     }
@@ -758,6 +753,16 @@ mod tests {
         assert!(s.pos.iter().all(|&p| p == 0));
     }
 
+    /// The octile distance between two cells (cells): a lower bound on any path between them.
+    fn octile(topo: &Topology, a: u32, b: u32) -> f64 {
+        let w = topo.width as i64;
+        let (ax, ay) = (a as i64 % w, a as i64 / w);
+        let (bx, by) = (b as i64 % w, b as i64 / w);
+        let (dx, dy) = ((ax - bx).abs(), (ay - by).abs());
+        let (lo, hi) = (dx.min(dy), dx.max(dy));
+        lo as f64 * std::f64::consts::SQRT_2 + (hi - lo) as f64
+    }
+
     /// The search as first written (global cell indices in the queue, the box test per
     /// neighbour, no memo): the fast one must give the same paths, bit for bit.
     fn reference_shorten(
@@ -828,13 +833,13 @@ mod tests {
         s.dist.clear();
         s.dist.resize(n, f64::INFINITY);
         let mut parent = vec![u32::MAX; n];
-        s.heap.clear();
+        let mut heap = BinaryHeap::new();
         let (Some(la), Some(lb)) = (local(a), local(b)) else {
             return false;
         };
         s.dist[la] = 0.0;
-        s.heap.push(Reverse((0, a)));
-        while let Some(Reverse((dbits, c))) = s.heap.pop() {
+        heap.push(Reverse((0, a)));
+        while let Some(Reverse((dbits, c))) = heap.pop() {
             let lc = local(c).unwrap_or(usize::MAX);
             let d = f64::from_bits(dbits);
             if lc == usize::MAX || d > s.dist[lc] {
@@ -853,7 +858,7 @@ mod tests {
                 if nd + EPS < s.dist[ln] {
                     s.dist[ln] = nd;
                     parent[ln] = c;
-                    s.heap.push(Reverse((nd.to_bits(), nb)));
+                    heap.push(Reverse((nd.to_bits(), nb)));
                 }
             }
         }
@@ -908,9 +913,20 @@ mod tests {
         };
         let s = free[rng.random_range(0..free.len())];
         let topo = Topology::new(&g, s, free[0], rule);
-        let mut cells = vec![(s.y * w + s.x) as u32];
-        let mut seen = vec![false; w * h];
-        seen[cells[0] as usize] = true;
+        let walk = random_walk(&topo, topo.start, &mut rng)?;
+        Some((topo, walk))
+    }
+
+    /// A random self-avoiding walk of at least 3 cells from `from`.
+    fn random_walk(
+        topo: &Topology,
+        from: u32,
+        rng: &mut rand::rngs::ChaCha8Rng,
+    ) -> Option<AntWalk> {
+        use rand::RngExt;
+        let mut cells = vec![from];
+        let mut seen = vec![false; topo.cells];
+        seen[from as usize] = true;
         let steps = rng.random_range(2..80usize);
         for _ in 0..steps {
             let c = *cells.last()? as usize;
@@ -926,10 +942,41 @@ mod tests {
             seen[n as usize] = true;
             cells.push(n);
         }
-        (cells.len() >= 3).then(|| {
-            let walk = walk_of(&topo, cells);
-            (topo, walk)
-        })
+        (cells.len() >= 3).then(|| walk_of(topo, cells))
+    }
+
+    /// One scratch shortens many walks of one map: the memo of (ends, box) answers windows
+    /// of other segments, with other lengths, and must still give the reference's walks.
+    #[test]
+    fn the_box_memo_serves_other_segments_of_the_same_map() {
+        use rand::{RngExt, SeedableRng};
+        let mut hits = 0;
+        for seed in 0..40u64 {
+            let Some((topo, _)) = random_case(seed) else {
+                continue;
+            };
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ 0xABCD);
+            let mut s = LocalSearchScratch::default();
+            for _ in 0..60 {
+                let from = rng.random_range(0..topo.cells) as u32;
+                if topo.allowed[from as usize] == 0 {
+                    continue;
+                }
+                let Some(walk) = random_walk(&topo, from, &mut rng) else {
+                    continue;
+                };
+                let window = rng.random_range(2..12usize);
+                let mut want = walk.clone();
+                reference_shorten(&topo, &mut want, window, &mut LocalSearchScratch::default());
+                let searched = s.boxes.slots.len();
+                let mut got = walk.clone();
+                shorten(&topo, &mut got, window, &mut s);
+                assert_eq!(got, want, "seed {seed}");
+                hits += usize::from(s.boxes.slots.len() == searched && got != walk);
+            }
+        }
+        // Walks that were shortened with no new search: the memo did answer other segments.
+        assert!(hits > 0);
     }
 
     proptest::proptest! {
