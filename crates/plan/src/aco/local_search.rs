@@ -27,9 +27,10 @@
 //!
 //! The path memo is keyed by a hash of the cells and confirmed by comparing the cells in full,
 //! the window memo by its ends and box; each is emptied when it holds [`MEMO_MAX_CELLS`]
-//! cells. The window search works on arrays of the window's box (a few hundred cells: the
-//! allowed moves that stay in the box, built once per search, so a neighbour costs no
-//! division or bounds test) and allocates nothing once its buffers have grown.
+//! cells. The window search works on arrays of the window's box (a few hundred cells, rows
+//! a power of two apart so a cell's place in the box needs no division), leaves out the
+//! cells that cannot lie on a shorter path (see [`search_window`]; no outcome changes) and
+//! allocates nothing once its buffers have grown.
 //!
 //! `local-search-scope = iteration-best` shortens only the [`BEST_ANTS`] shortest successful
 //! paths of each iteration (ties: the lower ant index), a cheaper scope than every ant.
@@ -162,10 +163,9 @@ pub(crate) struct LocalSearchScratch {
     pos: Vec<u32>,
     /// Per cell of the window's box: the best distance so far (cells).
     dist: Vec<f64>,
-    /// Per cell of the window's box: the move from its predecessor (`u8::MAX`: none).
+    /// Per cell of the window's box: the move from its predecessor (read only for cells
+    /// that have one).
     parent_dir: Vec<u8>,
-    /// Per cell of the window's box: its allowed moves that stay in the box.
-    moves: Vec<u8>,
     /// `distance bits << 32 | box index`: box indices are row-major like cell indices, so the
     /// order of the queue is that of `(distance, cell)`.
     heap: BinaryHeap<Reverse<u128>>,
@@ -532,6 +532,10 @@ fn improve_window(
     }
 }
 
+/// How far above the segment's length a cell's distance plus its octile distance to `b`
+/// must be for the search to leave it out (cells; see [`search_window`]).
+const PRUNE_MARGIN: f64 = 0.25;
+
 /// Dijkstra from `a` to `b` in the box `bx`, stopping as soon as no path can be shorter than
 /// `current` (cells); what it learns goes into the memo under `[a, b, box]`.
 ///
@@ -539,6 +543,20 @@ fn improve_window(
 /// indices, and a cell's predecessor is replaced only by a shorter distance (by more than
 /// `EPS`): so a cell's predecessor depends on the box alone, never on `current`, and a
 /// stored path answers every later segment with the same ends and box.
+///
+/// **Pruning.** A cell whose distance `g` plus its octile distance `h` to `b` is at least
+/// `current + PRUNE_MARGIN` is labelled but never queued: no path through it can beat the
+/// segment. This changes no outcome. `h` is consistent, so every cell of a path to `b`
+/// shorter than `current`, and every neighbour that could be its predecessor (within
+/// `EPS` of its distance), has `g + h < current + 2 EPS`; a cell left out offers any such
+/// cell a distance worse by more than `PRUNE_MARGIN − 2 EPS`, which the predecessor's
+/// offer replaces whenever it comes. The queue order of the cells kept is the same, so the
+/// path found, and its distance, are those of the full search. Every path through a cell
+/// left out is at least `current + PRUNE_MARGIN` long (up to rounding: `floor`), so a search
+/// that ends without a shorter path stores a bound on the distance to `b`: the last
+/// distance popped or `floor`, whichever is lower, when it stopped early; `floor` when it
+/// ran out of cells having left some out, "unreachable" when it left none out. When `b` is
+/// reached below `floor` its path is the full search's and is stored, shorter or not.
 fn search_window(
     topo: &Topology,
     a: u32,
@@ -549,46 +567,35 @@ fn search_window(
 ) {
     let w = topo.width;
     let (bw, bh) = (bx.x1 - bx.x0 + 1, bx.y1 - bx.y0 + 1);
-    let n = bw * bh;
+    // Box indices `y << shift | x`: row-major like cell indices (so the queue's order is that
+    // of `(distance, cell)`), and a cell's coordinates in the box need no division.
+    let shift = bw.next_power_of_two().trailing_zeros();
+    let stride = 1usize << shift;
+    let n = bh << shift;
     let origin = bx.y0 * w + bx.x0;
     let local = |c: u32| -> usize {
         let (x, y) = (c as usize % w, c as usize / w);
-        (y - bx.y0) * bw + (x - bx.x0)
+        (y - bx.y0) << shift | (x - bx.x0)
     };
-    // Per box cell, its allowed moves that stay in the box.
-    s.moves.clear();
-    for y in 0..bh {
-        let row = &topo.allowed[origin + y * w..origin + y * w + bw];
-        let mut edge = 0u8;
-        if y == 0 {
-            edge |= SOUTH;
-        }
-        if y + 1 == bh {
-            edge |= NORTH;
-        }
-        for (x, &m) in row.iter().enumerate() {
-            let mut out = edge;
-            if x == 0 {
-                out |= WEST;
-            }
-            if x + 1 == bw {
-                out |= EAST;
-            }
-            s.moves.push(m & !out);
-        }
-    }
+    let (la, lb) = (local(a), local(b));
+    let (xb, yb) = (lb & (stride - 1), lb >> shift);
     let offset: [isize; 8] =
-        std::array::from_fn(|d| MOVES[d].dx as isize + MOVES[d].dy as isize * bw as isize);
+        std::array::from_fn(|d| MOVES[d].dx as isize + (MOVES[d].dy as isize) * stride as isize);
     s.dist.clear();
     s.dist.resize(n, f64::INFINITY);
-    s.parent_dir.clear();
-    s.parent_dir.resize(n, u8::MAX);
+    // Read only along a path of labelled cells, each of which has its move set.
+    if s.parent_dir.len() < n {
+        s.parent_dir.resize(n, u8::MAX);
+    }
     s.heap.clear();
-    let (la, lb) = (local(a), local(b));
     let h = {
         let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
         (hash_cells(&key), key)
     };
+    let cut = current + PRUNE_MARGIN;
+    // No path through a cell left out is shorter than this.
+    let floor = cut - 4.0 * EPS;
+    let mut pruned = false;
     s.dist[la] = 0.0;
     s.heap.push(Reverse(la as u128));
     let mut reached = false;
@@ -603,12 +610,19 @@ fn search_window(
             break;
         }
         // Queue order is distance order: nothing popped later reaches `b` shorter than
-        // `current`; `d` is a lower bound on the distance to `b`.
+        // `current`.
         if d + EPS >= current {
-            s.boxes.insert(h.0, h.1, d, None);
+            s.boxes.insert(h.0, h.1, d.min(floor), None);
             return;
         }
-        let mut allowed = s.moves[lc];
+        let (x, y) = (lc & (stride - 1), lc >> shift);
+        // The allowed moves that stay in the box.
+        let mut out = 0u8;
+        out |= if x == 0 { WEST } else { 0 };
+        out |= if x + 1 == bw { EAST } else { 0 };
+        out |= if y == 0 { SOUTH } else { 0 };
+        out |= if y + 1 == bh { NORTH } else { 0 };
+        let mut allowed = topo.allowed[origin + y * w + x] & !out;
         while allowed != 0 {
             let dir = allowed.trailing_zeros() as usize;
             allowed &= allowed - 1;
@@ -617,21 +631,37 @@ fn search_window(
             if nd + EPS < s.dist[ln] {
                 s.dist[ln] = nd;
                 s.parent_dir[ln] = dir as u8;
-                // Non-negative f64s order like their bits.
-                s.heap
-                    .push(Reverse(u128::from(nd.to_bits()) << 32 | ln as u128));
+                let (nx, ny) = (ln & (stride - 1), ln >> shift);
+                let (dx, dy) = (nx.abs_diff(xb), ny.abs_diff(yb));
+                let (lo, hi) = (dx.min(dy), dx.max(dy));
+                let to_b = lo as f64 * std::f64::consts::SQRT_2 + (hi - lo) as f64;
+                if nd + to_b >= cut {
+                    pruned = true;
+                } else {
+                    // Non-negative f64s order like their bits.
+                    s.heap
+                        .push(Reverse(u128::from(nd.to_bits()) << 32 | ln as u128));
+                }
             }
         }
     }
     if !reached {
-        s.boxes.insert(h.0, h.1, f64::INFINITY, None);
+        let bound = if pruned { floor } else { f64::INFINITY };
+        s.boxes.insert(h.0, h.1, bound, None);
+        return;
+    }
+    if s.dist[lb] >= floor {
+        // Reached at the margin (so not shorter): a predecessor of its path may have been
+        // left out, so only the bound is kept.
+        s.boxes.insert(h.0, h.1, floor, None);
         return;
     }
     s.segment.clear();
     s.segment_dirs.clear();
     let mut l = lb;
     while l != la {
-        s.segment.push((origin + (l / bw) * w + l % bw) as u32);
+        s.segment
+            .push((origin + (l >> shift) * w + (l & (stride - 1))) as u32);
         let dir = s.parent_dir[l];
         s.segment_dirs.push(dir);
         l = (l as isize - offset[dir as usize & 7]) as usize;
