@@ -27,10 +27,11 @@
 //!
 //! The path memo is keyed by a hash of the cells and confirmed by comparing the cells in full,
 //! the window memo by its ends and box; each is emptied when it holds [`MEMO_MAX_CELLS`]
-//! cells. The window search works on arrays of the window's box (a few hundred cells, rows
-//! a power of two apart so a cell's place in the box needs no division), leaves out the
-//! cells that cannot lie on a shorter path (see [`search_window`]; no outcome changes) and
-//! allocates nothing once its buffers have grown.
+//! cells, the window memo also at [`BOX_MEMO_MAX_ENTRIES`] entries (about 16 MiB). The
+//! window search works on arrays of the window's box (a few hundred cells, rows a power of
+//! two apart so a cell's place in the box needs no division), leaves out the cells that
+//! cannot lie on a shorter path (see [`search_window`]; no outcome changes) and allocates
+//! nothing once its buffers have grown.
 //!
 //! `local-search-scope = iteration-best` shortens only the [`BEST_ANTS`] shortest successful
 //! paths of each iteration (ties: the lower ant index), a cheaper scope than every ant.
@@ -58,6 +59,9 @@ const EPS: f64 = 1e-9;
 
 /// A memo is emptied when its keys and results reach this many cells (16 MiB of cells).
 pub(crate) const MEMO_MAX_CELLS: usize = 1 << 22;
+
+/// The window memo is emptied when it holds this many entries (about 64 bytes each).
+pub(crate) const BOX_MEMO_MAX_ENTRIES: usize = 1 << 18;
 
 /// A hasher that passes on the `u64` it is given (the keys are already mixed hashes).
 #[derive(Debug, Default, Clone, Copy)]
@@ -433,7 +437,7 @@ impl BoxMemo {
     /// the memo first when its arenas are full.
     fn insert(&mut self, h: u64, key: [u32; 6], dist: f64, path: Option<(&[u32], &[u8])>) {
         let added = path.map_or(0, |(c, _)| c.len());
-        if self.cells.len() + added > MEMO_MAX_CELLS || self.slots.len() >= MEMO_MAX_CELLS {
+        if self.cells.len() + added > MEMO_MAX_CELLS || self.slots.len() >= BOX_MEMO_MAX_ENTRIES {
             self.slots.clear();
             self.cells.clear();
             self.dirs.clear();
