@@ -45,8 +45,9 @@
 //!    level the colony runs on the fine map as without the option.
 //!
 //! The outcome's statistics are those of the lattice colony of the level that gave the path
-//! (iterations, failed ants); its `nodes_expanded` adds the refinement's expansions of every
-//! level tried to that colony's steps. Observers get the lattice colony's iterations on the
+//! (iterations, failed ants); its `nodes_expanded` adds to that colony's steps the steps of
+//! the colonies of the levels that gave none and the refinement's expansions of every level
+//! tried. Observers get the lattice colony's iterations on the
 //! fine map: its paths through the fine cells its lattice cells stand for (a block's centre
 //! for a node, the next block's first column or row for a border: a polyline to draw, not a
 //! path of neighbouring cells) and the pheromone of each block's node on every cell of the
@@ -660,8 +661,8 @@ pub(crate) fn run(
 
 /// Steps 4–5 on one lattice: `Ok(None)` when this level gives no fine path (the lattice does
 /// not connect S's and T's nodes, no ant reaches T's, or no corridor up to
-/// [`MAX_CORRIDOR_RADIUS_BLOCKS`] connects S and T). The refinement's expansions of a level
-/// that gives nothing are added to `spent`.
+/// [`MAX_CORRIDOR_RADIUS_BLOCKS`] connects S and T). The ant steps and the refinement's
+/// expansions of a level that gives nothing are added to `spent`.
 fn plan_on_lattice(
     inner: &AcoConfig,
     request: &PlanRequest<'_>,
@@ -693,9 +694,13 @@ fn plan_on_lattice(
             lattice,
             fine: request.grid,
         };
-        match super::engine::run(inner, &coarse_request, seed, &mut on_fine) {
+        let mut steps = 0;
+        match super::engine::run_counting(inner, &coarse_request, seed, &mut on_fine, &mut steps) {
             Ok(o) => (o.path, o.stats),
-            Err(PlanError::NoPath { .. } | PlanError::NoAntSucceeded { .. }) => return Ok(None),
+            Err(PlanError::NoPath { .. } | PlanError::NoAntSucceeded { .. }) => {
+                spent.nodes_expanded += steps;
+                return Ok(None);
+            }
             Err(e) => return Err(e),
         }
     };
@@ -959,5 +964,26 @@ mod tests {
                 assert!(count_turns(&path) <= a.turns);
             }
         }
+    }
+
+    /// A colony in which no ant reaches T still reports its steps to the `coarse` option,
+    /// which adds those of a level that gives no path to the outcome's `nodes_expanded`.
+    #[test]
+    fn the_steps_of_a_colony_without_a_path_are_counted() {
+        let g = OccupancyGrid::new(12, 12, 1.0).unwrap();
+        let request = PlanRequest::new(&g, GridCoord::new(0, 0), GridCoord::new(11, 11));
+        let mut config = AcoConfig::preset("ieaco-nav").unwrap();
+        (config.ants, config.iterations, config.max_steps) = (7, 3, Some(2));
+        let mut steps = 5;
+        let result = super::super::engine::run_counting(
+            &config,
+            &request,
+            1,
+            &mut crate::NoopObserver,
+            &mut steps,
+        );
+        assert!(matches!(result, Err(PlanError::NoAntSucceeded { .. })));
+        // Every ant stops at the cap of 2 steps, 11 cells from T.
+        assert_eq!(steps, 5 + 7 * 3 * 2);
     }
 }

@@ -110,6 +110,18 @@ pub(crate) fn run(
     seed: u64,
     observer: &mut dyn PlanObserver,
 ) -> Result<PlanOutcome, PlanError> {
+    run_counting(config, request, seed, observer, &mut 0)
+}
+
+/// [`run`], adding the ant steps it takes to `steps` whatever the outcome (an error carries
+/// no statistics; the `coarse` option counts the steps of lattice levels that fail).
+pub(crate) fn run_counting(
+    config: &AcoConfig,
+    request: &PlanRequest<'_>,
+    seed: u64,
+    observer: &mut dyn PlanObserver,
+    steps: &mut u64,
+) -> Result<PlanOutcome, PlanError> {
     config.validate()?;
     // The `coarse` option's one dispatch point (it calls back here with the option off).
     if config.coarse.acts_on(request.grid) {
@@ -530,6 +542,7 @@ pub(crate) fn run(
         }
     }
 
+    *steps += steps_total;
     let Some(best) = best else {
         if request
             .budget
