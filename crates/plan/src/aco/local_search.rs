@@ -197,6 +197,10 @@ pub(crate) struct LocalSearch {
     paths: Memo,
     /// Workers' scratch, reused over the iterations.
     pool: Mutex<Vec<LocalSearchScratch>>,
+    /// The window searches of every worker in the iterations so far (read-only while the
+    /// workers run; their own memos are merged into it after each iteration, so a window
+    /// is searched once whichever worker meets it).
+    boxes: BoxMemo,
     tasks: Vec<Task>,
     hashes: Vec<u64>,
     /// This iteration's first walk per hash of its cells.
@@ -214,6 +218,7 @@ impl LocalSearch {
             window,
             paths: Memo::default(),
             pool: Mutex::new(Vec::new()),
+            boxes: BoxMemo::default(),
             tasks: Vec::new(),
             hashes: Vec::new(),
             firsts: HashMap::default(),
@@ -274,7 +279,7 @@ impl LocalSearch {
             }
         }
         self.order = order;
-        let (window, pool, tasks) = (self.window, &self.pool, &self.tasks);
+        let (window, pool, tasks, shared) = (self.window, &self.pool, &self.tasks, &self.boxes);
         walks
             .par_iter_mut()
             .zip(tasks.par_iter())
@@ -282,11 +287,17 @@ impl LocalSearch {
             .for_each(|(w, _)| {
                 let taken = pool.lock().ok().and_then(|mut p| p.pop());
                 let mut s = taken.unwrap_or_default();
-                shorten(topo, w, window, &mut s);
+                shorten_with(topo, w, window, &mut s, shared);
                 if let Ok(mut p) = pool.lock() {
                     p.push(s);
                 }
             });
+        // What the workers searched, for every worker of the next iterations.
+        if let Ok(pool) = self.pool.get_mut() {
+            for s in pool.iter_mut() {
+                self.boxes.absorb(&mut s.boxes);
+            }
+        }
         for a in 0..n {
             match self.tasks[a] {
                 Task::Skip => {}
@@ -360,11 +371,24 @@ fn dir_between(topo: &Topology, a: u32, b: u32) -> Option<u8> {
 }
 
 /// Shortens `walk` in place (see the module docs); returns whether it changed.
+#[cfg(test)]
 pub(crate) fn shorten(
     topo: &Topology,
     walk: &mut AntWalk,
     window: usize,
     s: &mut LocalSearchScratch,
+) -> bool {
+    shorten_with(topo, walk, window, s, &BoxMemo::default())
+}
+
+/// [`shorten`], looking windows up in `shared` (what every worker found in earlier
+/// iterations) before the worker's own memo, which takes what this call searches.
+fn shorten_with(
+    topo: &Topology,
+    walk: &mut AntWalk,
+    window: usize,
+    s: &mut LocalSearchScratch,
+    shared: &BoxMemo,
 ) -> bool {
     if !eligible(walk, window) {
         return false;
@@ -379,7 +403,7 @@ pub(crate) fn shorten(
         let stride = (window / 2).max(1);
         while i + 1 < walk.cells.len() {
             let j = (i + window).min(walk.cells.len() - 1);
-            if j >= i + 2 && improve_window(topo, walk, i, j, s) {
+            if j >= i + 2 && improve_window(topo, walk, i, j, s, shared) {
                 pass_changed = true;
             }
             i += stride;
@@ -450,6 +474,20 @@ impl BoxMemo {
         });
         self.slots.insert(h, BoxEntry { key, dist, path });
     }
+
+    /// Moves every entry of `other` into this memo (an entry of `other` replaces one of the
+    /// same hash), leaving `other` empty.
+    fn absorb(&mut self, other: &mut BoxMemo) {
+        for (h, e) in other.slots.drain() {
+            let path = e.path.map(|(c0, cn, d0)| {
+                let (c0, cn, d0) = (c0 as usize, cn as usize, d0 as usize);
+                (&other.cells[c0..c0 + cn], &other.dirs[d0..d0 + cn - 1])
+            });
+            self.insert(h, e.key, e.dist, path);
+        }
+        other.cells.clear();
+        other.dirs.clear();
+    }
 }
 
 /// The moves whose column change is `dx` and those whose row change is `dy`, as masks.
@@ -484,6 +522,7 @@ fn improve_window(
     i: usize,
     j: usize,
     s: &mut LocalSearchScratch,
+    shared: &BoxMemo,
 ) -> bool {
     let (a, b) = (walk.cells[i], walk.cells[j]);
     // The segment's length and box from its moves (cells[k + 1] = cells[k] + move dirs[k]):
@@ -513,21 +552,25 @@ fn improve_window(
     };
     let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
     let h = hash_cells(&key);
-    let entry = match s.boxes.get(h, &key) {
-        // A bound that already rules out a shorter path, or the shortest path itself.
-        Some(e) if e.path.is_some() || e.dist + EPS >= current => e,
-        _ => {
-            search_window(topo, a, b, bx, current, s);
-            match s.boxes.get(h, &key) {
-                Some(e) => e,
-                None => return false,
+    // A bound that already rules out a shorter path, or the shortest path itself.
+    let answers = |e: &BoxEntry| e.path.is_some() || e.dist + EPS >= current;
+    let (entry, memo) = match shared.get(h, &key).filter(answers) {
+        Some(e) => (e, shared),
+        None => match s.boxes.get(h, &key).filter(answers) {
+            Some(e) => (e, &s.boxes),
+            None => {
+                search_window(topo, a, b, bx, current, s);
+                match s.boxes.get(h, &key) {
+                    Some(e) => (e, &s.boxes),
+                    None => return false,
+                }
             }
-        }
+        },
     };
     match entry.path {
         Some((c0, cn, d0)) if entry.dist + EPS < current => {
             let (c0, cn, d0) = (c0 as usize, cn as usize, d0 as usize);
-            let (cells, dirs) = (&s.boxes.cells[c0..c0 + cn], &s.boxes.dirs[d0..d0 + cn - 1]);
+            let (cells, dirs) = (&memo.cells[c0..c0 + cn], &memo.dirs[d0..d0 + cn - 1]);
             walk.cells.splice(i..=j, cells.iter().copied());
             walk.dirs.splice(i..j, dirs.iter().copied());
             true
