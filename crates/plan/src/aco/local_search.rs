@@ -490,28 +490,23 @@ impl BoxMemo {
     }
 }
 
-/// The moves whose column change is `dx` and those whose row change is `dy`, as masks.
-const fn moves_with(dx: Option<i64>, dy: Option<i64>) -> u8 {
+/// The moves whose column change (`by_column`) or row change is `change`, as a mask.
+const fn moves_with(by_column: bool, change: i64) -> u8 {
     let mut mask = 0u8;
     let mut d = 0;
     while d < 8 {
-        let m = &MOVES[d];
-        let hit = match (dx, dy) {
-            (Some(x), _) => m.dx == x,
-            (_, Some(y)) => m.dy == y,
-            _ => false,
-        };
-        if hit {
+        let m = if by_column { MOVES[d].dx } else { MOVES[d].dy };
+        if m == change {
             mask |= 1 << d;
         }
         d += 1;
     }
     mask
 }
-const WEST: u8 = moves_with(Some(-1), None);
-const EAST: u8 = moves_with(Some(1), None);
-const SOUTH: u8 = moves_with(None, Some(-1));
-const NORTH: u8 = moves_with(None, Some(1));
+const WEST: u8 = moves_with(true, -1);
+const EAST: u8 = moves_with(true, 1);
+const SOUTH: u8 = moves_with(false, -1);
+const NORTH: u8 = moves_with(false, 1);
 
 /// Replaces `cells[i..=j]` by the shortest path between its ends in their bounding box grown
 /// by one cell, when that is shorter; what a search of the same ends and box found before
@@ -559,7 +554,7 @@ fn improve_window(
         None => match s.boxes.get(h, &key).filter(answers) {
             Some(e) => (e, &s.boxes),
             None => {
-                search_window(topo, a, b, bx, current, s);
+                search_window(topo, (h, key), bx, current, s);
                 match s.boxes.get(h, &key) {
                     Some(e) => (e, &s.boxes),
                     None => return false,
@@ -584,7 +579,8 @@ fn improve_window(
 const PRUNE_MARGIN: f64 = 0.25;
 
 /// Dijkstra from `a` to `b` in the box `bx`, stopping as soon as no path can be shorter than
-/// `current` (cells); what it learns goes into the memo under `[a, b, box]`.
+/// `current` (cells); what it learns goes into the memo under `h`: the hash of the key
+/// `[a, b, x0, y0, x1, y1]`, and the key.
 ///
 /// The queue is ordered by `(distance, box index)`, box indices being row-major like cell
 /// indices, and a cell's predecessor is replaced only by a shorter distance (by more than
@@ -606,12 +602,12 @@ const PRUNE_MARGIN: f64 = 0.25;
 /// reached below `floor` its path is the full search's and is stored, shorter or not.
 fn search_window(
     topo: &Topology,
-    a: u32,
-    b: u32,
+    h: (u64, [u32; 6]),
     bx: WindowBox,
     current: f64,
     s: &mut LocalSearchScratch,
 ) {
+    let (a, b) = (h.1[0], h.1[1]);
     let w = topo.width;
     let (bw, bh) = (bx.x1 - bx.x0 + 1, bx.y1 - bx.y0 + 1);
     // Box indices `y << shift | x`: row-major like cell indices (so the queue's order is that
@@ -635,10 +631,6 @@ fn search_window(
         s.parent_dir.resize(n, u8::MAX);
     }
     s.heap.clear();
-    let h = {
-        let key = [a, b, bx.x0 as u32, bx.y0 as u32, bx.x1 as u32, bx.y1 as u32];
-        (hash_cells(&key), key)
-    };
     let cut = current + PRUNE_MARGIN;
     // No path through a cell left out is shorter than this.
     let floor = cut - 4.0 * EPS;
