@@ -44,6 +44,9 @@
 //!    a block side equal to the maze's pitch puts its walls on block borders. After the last
 //!    level the colony runs on the fine map as without the option.
 //!
+//! A `max_expansions` budget holds for the whole plan: each level gets what the levels before
+//! it left.
+//!
 //! The outcome's statistics are those of the lattice colony of the level that gave the path
 //! (iterations, failed ants); its `nodes_expanded` adds to that colony's steps the steps of
 //! the colonies of the levels that gave none and the refinement's expansions of every level
@@ -641,11 +644,14 @@ pub(crate) fn run(
         if lattice.grid.len() > fine_cells / 4 {
             break;
         }
-        if let Some(mut outcome) =
-            plan_on_lattice(&inner, request, &lattice, seed, observer, &mut stats)?
-        {
-            outcome.stats.nodes_expanded += stats.nodes_expanded;
-            return Ok(outcome);
+        let level = with_budget_left(request, &stats)?;
+        match plan_on_lattice(&inner, &level, &lattice, seed, observer, &mut stats) {
+            Ok(Some(mut outcome)) => {
+                outcome.stats.nodes_expanded += stats.nodes_expanded;
+                return Ok(outcome);
+            }
+            Ok(None) => {}
+            Err(e) => return Err(spent_before(e, &stats)),
         }
         // The next level: blocks one cell narrower (module docs, step 6).
         let factor = lattice.blocks.factor;
@@ -654,9 +660,40 @@ pub(crate) fn run(
         }
         blocks = Blocks::aligned(request.grid, factor - 1);
     }
-    let mut outcome = super::engine::run(&inner, request, seed, observer)?;
+    let fine = with_budget_left(request, &stats)?;
+    let mut outcome =
+        super::engine::run(&inner, &fine, seed, observer).map_err(|e| spent_before(e, &stats))?;
     outcome.stats.nodes_expanded += stats.nodes_expanded;
     Ok(outcome)
+}
+
+/// `request` with what is left of its `max_expansions` after the levels tried so far
+/// (`spent`): the budget holds for the whole plan, not for each level.
+fn with_budget_left<'a>(
+    request: &PlanRequest<'a>,
+    spent: &PlanStats,
+) -> Result<PlanRequest<'a>, PlanError> {
+    let mut level = *request;
+    if let Some(cap) = request.budget.max_expansions {
+        let left = cap.saturating_sub(spent.nodes_expanded);
+        if left == 0 {
+            return Err(PlanError::BudgetExhausted {
+                expanded: spent.nodes_expanded,
+            });
+        }
+        level.budget.max_expansions = Some(left);
+    }
+    Ok(level)
+}
+
+/// A level's error with the expansions of the levels before it added to its count.
+fn spent_before(e: PlanError, spent: &PlanStats) -> PlanError {
+    match e {
+        PlanError::BudgetExhausted { expanded } => PlanError::BudgetExhausted {
+            expanded: expanded + spent.nodes_expanded,
+        },
+        e => e,
+    }
 }
 
 /// Steps 4–5 on one lattice: `Ok(None)` when this level gives no fine path (the lattice does
@@ -985,5 +1022,29 @@ mod tests {
         assert!(matches!(result, Err(PlanError::NoAntSucceeded { .. })));
         // Every ant stops at the cap of 2 steps, 11 cells from T.
         assert_eq!(steps, 5 + 7 * 3 * 2);
+    }
+
+    /// A `max_expansions` budget holds for the whole coarse plan: here the lattice colony and
+    /// the fine colony each stay under it, and together they exhaust it.
+    #[test]
+    fn the_budget_holds_across_levels() {
+        let g = OccupancyGrid::new(100, 100, 1.0).unwrap();
+        let mut request = PlanRequest::new(&g, GridCoord::new(0, 0), GridCoord::new(99, 99));
+        let mut config = AcoConfig::preset("ieaco-nav").unwrap();
+        // 7 x 3 ants of 2 steps each: 42 steps per colony, and no ant reaches T.
+        (config.ants, config.iterations, config.max_steps) = (7, 3, Some(2));
+        assert!(config.coarse.acts_on(&g));
+        let run = |request: &PlanRequest<'_>| {
+            super::super::engine::run(&config, request, 1, &mut crate::NoopObserver)
+        };
+        assert!(matches!(
+            run(&request),
+            Err(PlanError::NoAntSucceeded { .. })
+        ));
+        request.budget.max_expansions = Some(60);
+        match run(&request) {
+            Err(PlanError::BudgetExhausted { expanded }) => assert!(expanded >= 60, "{expanded}"),
+            other => panic!("expected the budget to run out, got {other:?}"),
+        }
     }
 }
