@@ -708,12 +708,8 @@ fn search_window(
     s.segment.push(a);
     s.segment.reverse();
     s.segment_dirs.reverse();
-    let (cells, dirs) = (
-        std::mem::take(&mut s.segment),
-        std::mem::take(&mut s.segment_dirs),
-    );
-    s.boxes.insert(h.0, h.1, s.dist[lb], Some((&cells, &dirs)));
-    (s.segment, s.segment_dirs) = (cells, dirs);
+    s.boxes
+        .insert(h.0, h.1, s.dist[lb], Some((&s.segment, &s.segment_dirs)));
 }
 
 /// Cuts the loops of a path (a cell visited twice keeps its first visit and drops the loop
