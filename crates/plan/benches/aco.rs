@@ -5,7 +5,8 @@
 //!    plus its fewest-turns pass) on the 20×20 trap map (`worlds/sim1_traps_20x20.txt`, cell
 //!    1 → 400) and
 //!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), no corner cutting, inside a
-//!    1-thread rayon pool (the targets: ≤ 5 ms and ≤ 15 ms median) and a 2-thread one.
+//!    1-thread rayon pool (the targets: ≤ 5 ms and ≤ 15 ms median) and a 2-thread one; also
+//!    `ieaco-nav` with `stall-iterations = 25` (`ieaco-nav-stall25`), a speed option.
 //!    `cargo bench -p antnav-plan --bench aco -- 1thread` runs only the single-threaded ones.
 //! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
 //!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
@@ -39,15 +40,36 @@ fn unit_map(name: &str) -> OccupancyGrid {
     read_matrix(&antnav_testdata::repo_file("worlds").join(name)).expect("map in worlds/")
 }
 
+/// A criterion group: name, preset, overrides.
+type Colony = (&'static str, &'static str, &'static [(&'static str, &'static str)]);
+
+/// The criterion groups.
+const COLONIES: [Colony; 5] = [
+    ("ieaco", "ieaco", &[]),
+    ("ieaco-asrank", "ieaco-asrank", &[]),
+    ("ieaco-ls", "ieaco-ls", &[]),
+    ("ieaco-nav", "ieaco-nav", &[]),
+    // The speed option: the run ends after 25 iterations without a better path.
+    (
+        "ieaco-nav-stall25",
+        "ieaco-nav",
+        &[("stall-iterations", "25")],
+    ),
+];
+
 fn colonies(c: &mut Criterion) {
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        for preset in ["ieaco", "ieaco-asrank", "ieaco-ls", "ieaco-nav"] {
-            let planner = AcoPlanner::preset(preset, &[]).unwrap();
-            let mut group = c.benchmark_group(format!("{preset}_m50_k100_{threads}thread"));
+        for (name, preset, overrides) in COLONIES {
+            let overrides: Vec<(String, String)> = overrides
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect();
+            let planner = AcoPlanner::preset(preset, &overrides).unwrap();
+            let mut group = c.benchmark_group(format!("{name}_m50_k100_{threads}thread"));
             group.sample_size(20);
             group.measurement_time(Duration::from_secs(4));
             for (name, size) in [("sim1_traps_20x20.txt", 20), ("sim3_30x30.txt", 30)] {

@@ -424,3 +424,65 @@ fn turn_smoothing_never_lengthens_and_never_adds_turns_at_equal_length() {
         }
     }
 }
+
+/// `stall-iterations = S` ends the run S iterations after the last one that improved the best
+/// path, and changes nothing before: its iterations are the first ones of the run without the
+/// stop, whose best path does not improve during those S iterations, and it returns that
+/// run's best so far at the iteration where it stopped. No ant reaching T does not count as
+/// a stall.
+#[test]
+fn stall_iterations_end_the_run_after_s_iterations_without_improvement() {
+    let g = sim1();
+    let (s, t) = corners(&g);
+    let request = PlanRequest::new(&g, s, t);
+    let stall = 4;
+    let full = small("aco", &[("iterations", "60")]);
+    let stopping = small(
+        "aco",
+        &[
+            ("iterations", "60"),
+            ("stall-iterations", &stall.to_string()),
+        ],
+    );
+    let mut stopped_early = 0;
+    for seed in 0..6 {
+        let a = full.plan(&request, seed, &mut NoopObserver).unwrap();
+        let b = stopping.plan(&request, seed, &mut NoopObserver).unwrap();
+        let n = b.stats.iterations.len();
+        assert_eq!(
+            b.stats.iterations[..],
+            a.stats.iterations[..n],
+            "seed {seed}"
+        );
+        let reached = b.stats.convergence.unwrap().best_so_far_reached.unwrap();
+        let best_at = |k: usize| a.stats.iterations[k - 1].best_so_far_length_m;
+        if n < 60 {
+            stopped_early += 1;
+            assert_eq!(n, reached + stall, "seed {seed}");
+            assert!(
+                (reached + 1..=n).all(|k| best_at(k) == best_at(reached)),
+                "seed {seed}"
+            );
+        }
+        assert_eq!(Some(b.length_m), best_at(n), "seed {seed}");
+        assert_eq!(b.stats.ants_total, 16 * n as u64);
+    }
+    assert!(
+        stopped_early >= 3,
+        "stopped early in {stopped_early} of 6 seeds"
+    );
+    // A colony in which no ant reaches T (a step cap of 10: the goal is 19 moves away) runs
+    // every iteration.
+    let planner = small(
+        "aco",
+        &[
+            ("iterations", "9"),
+            ("stall-iterations", "2"),
+            ("max-steps", "10"),
+        ],
+    );
+    match planner.plan(&request, 1, &mut NoopObserver) {
+        Err(PlanError::NoAntSucceeded { iterations, .. }) => assert_eq!(iterations, 9),
+        other => panic!("{other:?}"),
+    }
+}

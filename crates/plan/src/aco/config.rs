@@ -303,6 +303,14 @@ pub struct AcoConfig {
     /// `local-search-scope`: which paths the local search shortens (`ants`, `final` or
     /// `iteration-best`).
     pub local_search_scope: LocalSearchScope,
+    /// `stall-iterations`: stop the run after this many iterations in a row that do not
+    /// improve the best path so far (the "no improvement for a given number of iterations"
+    /// termination condition of Dorigo & Stützle 2004, Sec. 3.3.1; `iterations` stays the
+    /// cap). 0 (the default, and every preset's) is off: every run takes all `iterations`.
+    /// A speed option: with `ieaco-nav`, 25 (chosen on the trap tuning maps) makes runs about
+    /// 2.5x shorter but loses the optimum in some seeds on maps where the colony finds it
+    /// late; README.md has the figures.
+    pub stall_iterations: usize,
     /// The rules of the variants the paper compares with (IAACO, IACO, MAACO, HGA-ACO), each
     /// its own option; all off except in those presets (see [`super::variants`]).
     pub variant: VariantConfig,
@@ -391,6 +399,7 @@ impl AcoConfig {
         "coarse-max-cells",
         "turn-smoothing",
         "turn-band-cells",
+        "stall-iterations",
     ];
 
     /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
@@ -437,6 +446,7 @@ impl AcoConfig {
             local_search_scope: LocalSearchScope::Ants,
             turn_smoothing: false,
             turn_band_cells: 8,
+            stall_iterations: 0,
             variant: VariantConfig::default(),
             coarse: CoarseConfig::default(),
         }
@@ -738,6 +748,7 @@ impl AcoConfig {
             "coarse-max-cells" => self.coarse.max_cells = parse_count("coarse-max-cells", v)?,
             "turn-smoothing" => self.turn_smoothing = parse_bool("turn-smoothing", v)?,
             "turn-band-cells" => self.turn_band_cells = parse_count("turn-band-cells", v)?,
+            "stall-iterations" => self.stall_iterations = parse_count("stall-iterations", v)?,
             "dead-end" => {
                 self.dead_end = match v {
                     "backtrack" => DeadEnd::Backtrack,
@@ -1099,7 +1110,8 @@ mod tests {
             | "rank-width"
             | "local-search-window"
             | "coarse-max-cells"
-            | "turn-band-cells" => "7",
+            | "turn-band-cells"
+            | "stall-iterations" => "7",
             "delta1" | "delta2" | "epsilon-peak" | "dynamic-until" => "0.5",
             "epsilon-centre" => "0.4",
             "alpha-offset" => "1.2",

@@ -15,7 +15,11 @@
 //! (`local-search-scope = iteration-best`: only the iteration's five shortest).
 //! After the last iteration, `local-search-scope = final` shortens the returned path, then
 //! `turn-smoothing` replaces it by a shortest path with the fewest turns within a band of it
-//! (the `turns` module; never longer).
+//! (the `turns` module; never longer). With `stall-iterations = S` the run ends after
+//! iteration k when the best path has not improved (a smaller key, or fewer turns at the same
+//! key) in iterations k − S + 1..=k; the iterations it runs are exactly the first ones of the
+//! run without the stop (the schedules still read K). It counts only once some ant has
+//! reached T.
 //!
 //! **Randomness.** The plan's seed gives one ChaCha8 key (`seed_from_u64`); ant m of iteration k
 //! uses that key with stream number `k << 32 | m` (ChaCha's 64-bit nonce), from word 0. Streams are independent
@@ -206,6 +210,8 @@ pub(crate) fn run_counting(
 
     let mut local_search = LocalSearch::new(config.local_search_window);
     let mut best: Option<Best> = None;
+    // The last iteration that improved `best` (for `stall-iterations`).
+    let mut improved_at = 0usize;
     // The walks of the current iteration, one per ant; their buffers are reused.
     let mut walks_buffer: Vec<AntWalk> = Vec::with_capacity(m);
     let mut iterations = Vec::with_capacity(big_k);
@@ -308,6 +314,7 @@ pub(crate) fn run_counting(
         let walks = &walks_buffer;
 
         // Sequential reduction in ant order.
+        let best_before = best.as_ref().map(|b| (b.key, b.turns));
         let mut lengths = Vec::with_capacity(m);
         let mut keys = Vec::with_capacity(m);
         // What `deposit = all` divides Q by: the key, except under the path index J (Q/L).
@@ -393,6 +400,9 @@ pub(crate) fn run_counting(
         }
         iteration_keys.push(iteration_best_key);
         best_keys.push(best.as_ref().map(|b| b.key));
+        if best.as_ref().map(|b| (b.key, b.turns)) != best_before {
+            improved_at = k;
+        }
 
         // Pheromone update (Eq. 4–5, 14–17).
         let (rho, q) = if config.dynamic_update {
@@ -537,6 +547,12 @@ pub(crate) fn run_counting(
             .budget
             .max_expansions
             .is_some_and(|cap| steps_total >= cap)
+        {
+            break;
+        }
+        if config.stall_iterations > 0
+            && best.is_some()
+            && k - improved_at >= config.stall_iterations
         {
             break;
         }
