@@ -41,7 +41,11 @@ fn unit_map(name: &str) -> OccupancyGrid {
 }
 
 /// A criterion group: name, preset, overrides.
-type Colony = (&'static str, &'static str, &'static [(&'static str, &'static str)]);
+type Colony = (
+    &'static str,
+    &'static str,
+    &'static [(&'static str, &'static str)],
+);
 
 /// The criterion groups.
 const COLONIES: [Colony; 5] = [

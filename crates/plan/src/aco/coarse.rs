@@ -45,7 +45,11 @@
 //!    level the colony runs on the fine map as without the option.
 //!
 //! A `max_expansions` budget holds for the whole plan: each level gets what the levels before
-//! it left.
+//! it left, and within a level the corridor searches count against it with the colony's
+//! steps. It is checked between searches, as the colony checks it between iterations: once it
+//! is spent, a path already found is returned without the wider search of `turn-smoothing`,
+//! and a level without one ends with [`PlanError::BudgetExhausted`] instead of a wider
+//! corridor.
 //!
 //! The outcome's statistics are those of the lattice colony of the level that gave the path
 //! (iterations, failed ants); its `nodes_expanded` adds to that colony's steps the steps of
@@ -755,8 +759,14 @@ fn plan_on_lattice(
             |c| lattice.in_mask(&mask, c),
         );
         stats.nodes_expanded += expanded;
+        // The budget is checked between searches, as the colony checks it between iterations:
+        // a found path is kept, but nothing more is searched.
+        let spent = request
+            .budget
+            .max_expansions
+            .is_some_and(|cap| stats.nodes_expanded >= cap);
         if let Some(mut path) = path {
-            if inner.turn_smoothing {
+            if inner.turn_smoothing && !spent {
                 // `turn-smoothing` (step 5): the same search again in the corridor and the
                 // band of `turn-band-cells` around the path, a superset: never longer, and
                 // as long only with no more turns.
@@ -780,6 +790,11 @@ fn plan_on_lattice(
                 path,
                 stats,
             }));
+        }
+        if spent {
+            return Err(PlanError::BudgetExhausted {
+                expanded: stats.nodes_expanded,
+            });
         }
         radius *= 2;
     }
@@ -1046,5 +1061,35 @@ mod tests {
             Err(PlanError::BudgetExhausted { expanded }) => assert!(expanded >= 60, "{expanded}"),
             other => panic!("expected the budget to run out, got {other:?}"),
         }
+    }
+
+    /// The corridor searches count against the budget too: once the lattice colony and the
+    /// first corridor search have spent it, the plan keeps that search's path and skips the
+    /// wider search of `turn-smoothing`.
+    #[test]
+    fn the_corridor_searches_stop_at_the_budget() {
+        let g = OccupancyGrid::new(100, 100, 1.0).unwrap();
+        let mut request = PlanRequest::new(&g, GridCoord::new(0, 0), GridCoord::new(99, 99));
+        let mut config = AcoConfig::preset("ieaco-nav").unwrap();
+        (config.ants, config.iterations) = (4, 1);
+        let run = |request: &PlanRequest<'_>| {
+            super::super::engine::run(&config, request, 1, &mut crate::NoopObserver).unwrap()
+        };
+        let free = run(&request);
+        // One expansion: the lattice colony's one iteration and the first search still run.
+        request.budget.max_expansions = Some(1);
+        let capped = run(&request);
+        assert!(
+            capped.stats.nodes_expanded < free.stats.nodes_expanded,
+            "{} against {}",
+            capped.stats.nodes_expanded,
+            free.stats.nodes_expanded
+        );
+        assert_eq!(
+            (capped.path[0], capped.path.last()),
+            (request.start, Some(&request.goal))
+        );
+        assert!((capped.length_m - free.length_m).abs() < 1e-9);
+        assert!(capped.turns >= free.turns);
     }
 }
