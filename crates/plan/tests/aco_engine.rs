@@ -428,8 +428,8 @@ fn turn_smoothing_never_lengthens_and_never_adds_turns_at_equal_length() {
 /// `stall-iterations = S` ends the run S iterations after the last one that improved the best
 /// path, and changes nothing before: its iterations are the first ones of the run without the
 /// stop, whose best path does not improve during those S iterations, and it returns that
-/// run's best so far at the iteration where it stopped. No ant reaching T does not count as
-/// a stall.
+/// run's best so far at the iteration where it stopped. Iterations before any ant has reached
+/// T do not count.
 #[test]
 fn stall_iterations_end_the_run_after_s_iterations_without_improvement() {
     let g = sim1();

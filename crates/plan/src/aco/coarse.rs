@@ -761,12 +761,12 @@ fn plan_on_lattice(
         stats.nodes_expanded += expanded;
         // The budget is checked between searches, as the colony checks it between iterations:
         // a found path is kept, but nothing more is searched.
-        let spent = request
+        let budget_spent = request
             .budget
             .max_expansions
             .is_some_and(|cap| stats.nodes_expanded >= cap);
         if let Some(mut path) = path {
-            if inner.turn_smoothing && !spent {
+            if inner.turn_smoothing && !budget_spent {
                 // `turn-smoothing` (step 5): the same search again in the corridor and the
                 // band of `turn-band-cells` around the path, a superset: never longer, and
                 // as long only with no more turns.
@@ -791,7 +791,7 @@ fn plan_on_lattice(
                 stats,
             }));
         }
-        if spent {
+        if budget_spent {
             return Err(PlanError::BudgetExhausted {
                 expanded: stats.nodes_expanded,
             });
