@@ -111,7 +111,7 @@ fn search(request: &PlanRequest<'_>, lazy: bool) -> Result<PlanOutcome, PlanErro
         if expanded.is_multiple_of(CANCEL_CHECK_INTERVAL) && request.budget.is_cancelled() {
             return Err(PlanError::Cancelled);
         }
-        if request.budget.max_expansions.is_some_and(|m| expanded >= m) {
+        if request.budget.is_spent(expanded) {
             return Err(PlanError::BudgetExhausted { expanded });
         }
         let p = parent[i];

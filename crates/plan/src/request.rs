@@ -19,6 +19,11 @@ impl Budget<'_> {
     pub fn is_cancelled(&self) -> bool {
         self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
     }
+
+    /// True when `expanded` nodes (or ant steps) use up `max_expansions`.
+    pub fn is_spent(&self, expanded: u64) -> bool {
+        self.max_expansions.is_some_and(|cap| expanded >= cap)
+    }
 }
 
 /// What to plan: on which grid, from where to where, under which diagonal rule.

@@ -761,10 +761,7 @@ fn plan_on_lattice(
         stats.nodes_expanded += expanded;
         // The budget is checked between searches, as the colony checks it between iterations:
         // a found path is kept, but nothing more is searched.
-        let budget_spent = request
-            .budget
-            .max_expansions
-            .is_some_and(|cap| stats.nodes_expanded >= cap);
+        let budget_spent = request.budget.is_spent(stats.nodes_expanded);
         if let Some(mut path) = path {
             if inner.turn_smoothing && !budget_spent {
                 // `turn-smoothing` (step 5): the same search again in the corridor and the

@@ -543,11 +543,7 @@ pub(crate) fn run_counting(
             pheromone_per_cell: pheromone.as_deref(),
         });
         iterations.push(stats);
-        if request
-            .budget
-            .max_expansions
-            .is_some_and(|cap| steps_total >= cap)
-        {
+        if request.budget.is_spent(steps_total) {
             break;
         }
         if config.stall_iterations > 0
@@ -560,11 +556,7 @@ pub(crate) fn run_counting(
 
     *steps += steps_total;
     let Some(best) = best else {
-        if request
-            .budget
-            .max_expansions
-            .is_some_and(|cap| steps_total >= cap)
-        {
+        if request.budget.is_spent(steps_total) {
             return Err(PlanError::BudgetExhausted {
                 expanded: steps_total,
             });
