@@ -9,8 +9,9 @@
 //!   under `target/antnav/<suite>/shard-k-of-n/`).
 //! - `merge DIR... [--out DIR]`: joins shard outputs into one results set, report and plots
 //!   (default output: the first shard folder's parent).
-//! - `trapmaps [--out DIR] [--seeds A..B]`: the seeded trap maps (tuning and test sets) under
-//!   `target/trapmaps/` (see [`trapmaps`]).
+//! - `trapmaps [--out DIR] [--seeds A..B] [--kind KIND]`: the seeded trap maps (tuning and
+//!   test sets) under `target/trapmaps/`, or maps of another family (see [`trapmaps`] and
+//!   [`mapkinds`]).
 //! - `fuzz [--inputs N] [--seed S] [--reader NAME,...]`: the seeded fuzzing of every file reader
 //!   (`crates/fuzz`, release build), 100,000 inputs per reader by default; fails on any panic,
 //!   slow input or input over the memory bound, and saves those under `target/fuzz-failures/`.
@@ -20,6 +21,7 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+mod mapkinds;
 mod trapmaps;
 
 fn main() -> Result<()> {
@@ -37,7 +39,7 @@ fn main() -> Result<()> {
             )
         }
         None => bail!(
-            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B] | fuzz [--inputs N]>"
+            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms] | fuzz [--inputs N]>"
         ),
     }
 }
