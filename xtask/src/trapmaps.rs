@@ -442,6 +442,13 @@ mod tests {
             generate_kind(MapKind::Rooms, 1).unwrap().blocked
         );
         assert!(MapKind::parse("mazes").is_err());
+        // Another kind has no tuning and test sets: it needs its seeds.
+        let root = std::env::temp_dir();
+        let args = ["--kind".to_string(), "maze".to_string()];
+        let err = trapmaps(&root, &args).unwrap_err().to_string();
+        assert!(err.contains("--kind maze needs --seeds"), "{err}");
+        let args = ["--kind".to_string()];
+        assert!(trapmaps(&root, &args).is_err());
         assert_eq!(MapKind::parse("maze").unwrap(), MapKind::Maze);
     }
 
