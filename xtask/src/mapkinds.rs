@@ -12,8 +12,8 @@
 //!   opened by a door of one or two cells with probability 0.75, and n²/25 single obstacle
 //!   cells of clutter.
 //!
-//! Each draw keeps S, T and their eight neighbours free (the maze keeps its corridors); a map
-//! whose T cannot be reached is drawn again by the caller.
+//! The `random` and `rooms` draws keep S, T and their eight neighbours free; in a maze S and T
+//! are corridor cells. A map whose T cannot be reached is drawn again by the caller.
 
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
