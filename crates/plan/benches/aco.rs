@@ -6,7 +6,7 @@
 //!    1 → 400) and
 //!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), no corner cutting, inside a
 //!    1-thread rayon pool (the targets: ≤ 5 ms and ≤ 15 ms median) and a 2-thread one; also
-//!    `ieaco-nav` with `stall-iterations = 25` (`ieaco-nav-stall25`), a speed option.
+//!    `ieaco-nav` with `stall-iterations = 40` (`ieaco-nav-stall40`), a speed option.
 //!    `cargo bench -p antnav-plan --bench aco -- 1thread` runs only the single-threaded ones.
 //! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
 //!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
@@ -55,9 +55,9 @@ const COLONIES: [Colony; 5] = [
     ("ieaco-nav", "ieaco-nav", &[]),
     // The speed option: the run ends after 25 iterations without a better path.
     (
-        "ieaco-nav-stall25",
+        "ieaco-nav-stall40",
         "ieaco-nav",
-        &[("stall-iterations", "25")],
+        &[("stall-iterations", "40")],
     ),
 ];
 

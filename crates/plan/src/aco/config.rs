@@ -307,9 +307,10 @@ pub struct AcoConfig {
     /// improve the best path so far (the "no improvement for a given number of iterations"
     /// termination condition of Dorigo & Stützle 2004, Sec. 3.3.1; `iterations` stays the
     /// cap). 0 (the default, and every preset's) is off: every run takes all `iterations`.
-    /// A speed option: with `ieaco-nav`, 25 (chosen on the trap tuning maps) makes runs about
-    /// 2.5x shorter but loses the optimum in some seeds on maps where the colony finds it
-    /// late; README.md has the figures.
+    /// A speed option: with `ieaco-nav`, 40 (chosen on the trap tuning maps and the tuning
+    /// maps of `cargo xtask trapmaps --kind`) makes runs shorter but loses the optimum in some
+    /// seeds on maps where the colony finds it late (braided mazes); README.md has the
+    /// figures.
     pub stall_iterations: usize,
     /// The rules of the variants the paper compares with (IAACO, IACO, MAACO, HGA-ACO), each
     /// its own option; all off except in those presets (see [`super::variants`]).
@@ -351,6 +352,12 @@ impl AcoConfig {
     /// value was chosen on (none of them in a reported figure) smaller lattices planned faster
     /// at no cost in length; README.md ("The recommended colony on large maps") has the sweep.
     pub const NAV_COARSE_MAX_CELLS: usize = 64 * 64;
+
+    /// `ieaco-nav`'s `local-search-window`, 16 moves (`ieaco-ls` has 8): the smallest of 8, 16
+    /// and 32 that kept every tuning case, on the trap tuning maps and on tuning maps of three
+    /// other kinds (`cargo xtask trapmaps --kind random|maze|rooms --seeds 600..624`), where 8
+    /// missed two braided mazes; README.md has the figures on the maps judged afterwards.
+    pub const NAV_LOCAL_SEARCH_WINDOW: usize = 16;
 
     /// Every parameter name [`AcoConfig::set`] accepts.
     pub const PARAMETER_NAMES: &'static [&'static str] = &[
@@ -476,19 +483,20 @@ impl AcoConfig {
     /// 2004, Sec. 3.7.2): the window was chosen on the tuning seeds of `cargo xtask trapmaps`
     /// (4, 8 and 16 measured), and the preset judged on the curated, held-out and test maps.
     ///
-    /// `ieaco-nav`, the recommended colony, is `ieaco-ls` for navigation maps of any size:
-    /// `coarse = auto` (the `coarse` module: above `coarse-max-cells` cells the colony runs on
-    /// a lattice of blocks and an exact search places its route inside a corridor) with
-    /// `coarse-max-cells` = [`Self::NAV_COARSE_MAX_CELLS`], and `turn-smoothing = on` (the
-    /// `turns` module: the returned path replaced by the shortest with the fewest turns in a
-    /// band of it, never longer). On maps at or below that size its colony is `ieaco-ls`'s,
-    /// step for step, so it returns paths of the same length with no more turns.
+    /// `ieaco-nav`, the recommended colony, is `ieaco-ls` for navigation maps of any size and
+    /// kind: `local-search-window` = [`Self::NAV_LOCAL_SEARCH_WINDOW`], `coarse = auto` (the
+    /// `coarse` module: above `coarse-max-cells` cells the colony runs on a lattice of blocks
+    /// and an exact search places its route inside a corridor) with `coarse-max-cells` =
+    /// [`Self::NAV_COARSE_MAX_CELLS`], and `turn-smoothing = on` (the `turns` module: the
+    /// returned path replaced by the shortest with the fewest turns in a band of it, never
+    /// longer).
     pub fn preset(name: &str) -> Option<Self> {
         if let Some(c) = Self::variant_preset(name) {
             return Some(c);
         }
         if name == "ieaco-nav" {
             let mut c = Self::preset("ieaco-ls")?;
+            c.local_search_window = Self::NAV_LOCAL_SEARCH_WINDOW;
             c.coarse = CoarseConfig {
                 enabled: true,
                 max_cells: Self::NAV_COARSE_MAX_CELLS,
@@ -1029,6 +1037,7 @@ mod tests {
         want_ls.local_search_window = 8;
         assert_eq!(AcoConfig::preset("ieaco-ls").unwrap(), want_ls);
         let mut want_nav = want_ls.clone();
+        want_nav.local_search_window = 16;
         want_nav.coarse.enabled = true;
         want_nav.coarse.max_cells = AcoConfig::NAV_COARSE_MAX_CELLS;
         want_nav.turn_smoothing = true;
