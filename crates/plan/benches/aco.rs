@@ -53,7 +53,7 @@ const COLONIES: [Colony; 5] = [
     ("ieaco-asrank", "ieaco-asrank", &[]),
     ("ieaco-ls", "ieaco-ls", &[]),
     ("ieaco-nav", "ieaco-nav", &[]),
-    // The speed option: the run ends after 25 iterations without a better path.
+    // The speed option: the run ends after 40 iterations without a better path.
     (
         "ieaco-nav-stall40",
         "ieaco-nav",
