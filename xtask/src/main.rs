@@ -24,9 +24,55 @@ use anyhow::{Context, Result, bail};
 mod mapkinds;
 mod trapmaps;
 
+/// One usage line per subcommand, printed by `cargo xtask --help` (all) and by
+/// `cargo xtask NAME --help` (its own).
+const USAGE: &[(&str, &str)] = &[
+    ("movingai", "movingai [DIR]"),
+    ("bench", "bench [CRATE...]"),
+    (
+        "suite",
+        "suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record]",
+    ),
+    ("merge", "merge DIR... [--out DIR]"),
+    (
+        "trapmaps",
+        "trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms]",
+    ),
+    ("fuzz", "fuzz [--inputs N] [--seed S] [--reader NAME,...]"),
+];
+
+/// The usage text of every subcommand, or of `only`.
+fn usage(only: Option<&str>) -> String {
+    let lines: Vec<String> = USAGE
+        .iter()
+        .filter(|(name, _)| only.is_none_or(|o| o == *name))
+        .map(|(_, line)| format!("  cargo xtask {line}"))
+        .collect();
+    format!("usage:\n{}", lines.join("\n"))
+}
+
+fn is_help(arg: &str) -> bool {
+    matches!(arg, "--help" | "-h" | "help")
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
+    let command = args.first().map(String::as_str);
+    if command.is_some_and(is_help) {
+        println!("{}", usage(None));
+        return Ok(());
+    }
+    // `fuzz` passes its flags on to a binary with its own `--help`.
+    let asks_help = args.iter().skip(1).any(|a| a == "--help" || a == "-h");
+    if let Some(c) = command
+        && c != "fuzz"
+        && asks_help
+        && USAGE.iter().any(|(name, _)| *name == c)
+    {
+        println!("{}", usage(Some(c)));
+        return Ok(());
+    }
+    match command {
         Some("movingai") => movingai(args.get(1).map(PathBuf::from)),
         Some("bench") => bench(&args[1..]),
         Some("suite") => suite(&args[1..]),
@@ -35,12 +81,11 @@ fn main() -> Result<()> {
         Some("fuzz") => fuzz(&args[1..]),
         Some(other) => {
             bail!(
-                "unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps, fuzz)"
+                "unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps, fuzz)\n{}",
+                usage(None)
             )
         }
-        None => bail!(
-            "usage: cargo xtask <movingai [DIR] | bench [CRATE...] | suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record] | merge DIR... [--out DIR] | trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms] | fuzz [--inputs N]>"
-        ),
+        None => bail!("{}", usage(None)),
     }
 }
 
