@@ -274,7 +274,7 @@ fn merge(args: &[String]) -> Result<()> {
         }
     }
     let Some(first) = dirs.first() else {
-        bail!("usage: cargo xtask merge DIR... [--out DIR]");
+        bail!("{}", usage(Some("merge")));
     };
     let out = match out {
         Some(o) => o,
@@ -297,4 +297,24 @@ fn merge(args: &[String]) -> Result<()> {
                 .map(|c| c.join(d))
                 .unwrap_or_else(|_| d.clone())
         })))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn help_lists_every_subcommand_or_one() {
+        let all = usage(None);
+        for (name, line) in USAGE {
+            assert!(line.starts_with(name), "{line}");
+            assert!(all.contains(&format!("cargo xtask {line}")), "{all}");
+            let one = usage(Some(name));
+            assert_eq!(one.lines().count(), 2, "{one}");
+            assert!(one.ends_with(line), "{one}");
+        }
+        assert_eq!(all.lines().count(), USAGE.len() + 1);
+        assert!(["--help", "-h", "help"].iter().all(|a| is_help(a)));
+        assert!(!is_help("suite"));
+    }
 }
