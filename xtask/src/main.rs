@@ -24,29 +24,28 @@ use anyhow::{Context, Result, bail};
 mod mapkinds;
 mod trapmaps;
 
-/// One usage line per subcommand, printed by `cargo xtask --help` (all) and by
-/// `cargo xtask NAME --help` (its own).
-const USAGE: &[(&str, &str)] = &[
-    ("movingai", "movingai [DIR]"),
-    ("bench", "bench [CRATE...]"),
-    (
-        "suite",
-        "suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record]",
-    ),
-    ("merge", "merge DIR... [--out DIR]"),
-    (
-        "trapmaps",
-        "trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms]",
-    ),
-    ("fuzz", "fuzz [--inputs N] [--seed S] [--reader NAME,...]"),
+/// One usage line per subcommand, its name first, printed by `cargo xtask --help` (all) and
+/// by `cargo xtask NAME --help` (its own).
+const USAGE: &[&str] = &[
+    "movingai [DIR]",
+    "bench [CRATE...]",
+    "suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record]",
+    "merge DIR... [--out DIR]",
+    "trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms]",
+    "fuzz [--inputs N] [--seed S] [--reader NAME,...]",
 ];
+
+/// The subcommand a usage line is for.
+fn name_of(line: &str) -> &str {
+    line.split(' ').next().unwrap_or(line)
+}
 
 /// The usage text of every subcommand, or of `only`.
 fn usage(only: Option<&str>) -> String {
     let lines: Vec<String> = USAGE
         .iter()
-        .filter(|(name, _)| only.is_none_or(|o| o == *name))
-        .map(|(_, line)| format!("  cargo xtask {line}"))
+        .filter(|line| only.is_none_or(|o| o == name_of(line)))
+        .map(|line| format!("  cargo xtask {line}"))
         .collect();
     format!("usage:\n{}", lines.join("\n"))
 }
@@ -67,7 +66,7 @@ fn main() -> Result<()> {
     if let Some(c) = command
         && c != "fuzz"
         && asks_help
-        && USAGE.iter().any(|(name, _)| *name == c)
+        && USAGE.iter().any(|line| name_of(line) == c)
     {
         println!("{}", usage(Some(c)));
         return Ok(());
@@ -80,10 +79,7 @@ fn main() -> Result<()> {
         Some("trapmaps") => trapmaps::trapmaps(&project_root(), &args[1..]),
         Some("fuzz") => fuzz(&args[1..]),
         Some(other) => {
-            bail!(
-                "unknown xtask `{other}` (expected: movingai, bench, suite, merge, trapmaps, fuzz)\n{}",
-                usage(None)
-            )
+            bail!("unknown xtask `{other}`\n{}", usage(None))
         }
         None => bail!("{}", usage(None)),
     }
@@ -306,10 +302,9 @@ mod tests {
     #[test]
     fn help_lists_every_subcommand_or_one() {
         let all = usage(None);
-        for (name, line) in USAGE {
-            assert!(line.starts_with(name), "{line}");
+        for line in USAGE {
             assert!(all.contains(&format!("cargo xtask {line}")), "{all}");
-            let one = usage(Some(name));
+            let one = usage(Some(name_of(line)));
             assert_eq!(one.lines().count(), 2, "{one}");
             assert!(one.ends_with(line), "{one}");
         }
