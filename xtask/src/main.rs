@@ -231,7 +231,7 @@ fn suite(args: &[String]) -> Result<()> {
                 i += 1;
             }
             other if other.starts_with("--") => {
-                bail!("unknown flag `{other}` (expected --runs, --jobs, --shard, --record)")
+                bail!("suite: unknown flag `{other}`\n{}", usage(Some("suite")))
             }
             other => {
                 name = other.to_string();

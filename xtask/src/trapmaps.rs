@@ -354,8 +354,8 @@ pub fn trapmaps(root: &Path, args: &[String]) -> Result<()> {
             "--seeds" => seeds = Some(parse_range(it.next().context("--seeds needs A..B")?)?),
             "--kind" => kind = MapKind::parse(it.next().context("--kind needs a name")?)?,
             other => bail!(
-                "trapmaps: unknown argument `{other}` (expected --out DIR, --seeds A..B, \
-                 --kind trap|random|maze|rooms)"
+                "trapmaps: unknown argument `{other}`\n{}",
+                crate::usage(Some("trapmaps"))
             ),
         }
     }
