@@ -10,7 +10,8 @@
 
 use antnav_e2e::repo_file;
 use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
-use antnav_plan::{NoopObserver, PlanOutcome, PlanRequest, registry};
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanOutcome, PlanRequest};
 use antnav_robot::load_urdf_file;
 use antnav_world::World;
 use nalgebra::Point2;

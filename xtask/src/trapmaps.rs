@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 
 use antnav_grid::io::matrix::write_matrix_with_header;
 use antnav_grid::{CellState, DiagonalRule, GridCoord, OccupancyGrid};
-use antnav_plan::{Dijkstra, NoopObserver, PlanRequest, Planner};
+use antnav_planners::PlanRequest;
 use anyhow::{Context, Result, bail};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -162,10 +162,7 @@ fn optimum(grid: &OccupancyGrid, rule: DiagonalRule) -> Option<f64> {
     let s = GridCoord::new(0, n - 1);
     let t = GridCoord::new(n - 1, 0);
     let request = PlanRequest::new(grid, s, t).with_diagonal(rule);
-    Dijkstra::new()
-        .plan(&request, 0, &mut NoopObserver)
-        .ok()
-        .map(|o| o.length_m)
+    antnav_planners::optimum_m(&request)
 }
 
 /// What the trap maps' header says of them.

@@ -62,8 +62,8 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Plan(args) => plan::run(args),
         Command::Planners => {
-            for name in antnav_plan::registry::planner_names() {
-                let about = antnav_plan::registry::describe(name).unwrap_or("");
+            for name in antnav_planners::planner_names() {
+                let about = antnav_planners::describe(name).unwrap_or("");
                 println!("{name:<16} {about}");
             }
             Ok(ExitCode::SUCCESS)

@@ -10,7 +10,8 @@ use std::time::Instant;
 
 use antnav_grid::DiagonalRule;
 use antnav_grid::io::movingai::{self, length_tolerance};
-use antnav_plan::{NoopObserver, PlanRequest, registry};
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanRequest};
 use anyhow::{Context, Result, bail};
 
 /// Flags of `antnav movingai`.

@@ -1,7 +1,7 @@
 //! `--set [PLANNER:]KEY=VALUE`: strict planner overrides, checked against the planners the user
 //! listed and the keys each of them has, with messages in the user's words.
 
-use antnav_plan::registry;
+use antnav_planners as registry;
 use anyhow::{Result, bail};
 
 /// The overrides of each listed planner (in the order of `planners`) and notes on what a

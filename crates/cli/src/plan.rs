@@ -23,9 +23,10 @@ use antnav_grid::numbering::{
     coord_from_paper_number, coord_from_top_left, paper_number_from_coord, top_left_from_coord,
 };
 use antnav_grid::{CellState, DiagonalRule, GridCoord, OccupancyGrid, inflate};
-use antnav_plan::metrics::{MetricsConfig, PathMetrics, SafetyParams};
-use antnav_plan::summary::RunSummary;
-use antnav_plan::{NoopObserver, PlanError, PlanOutcome, PlanRequest, registry, validate_request};
+use antnav_metrics::summary::RunSummary;
+use antnav_metrics::{MetricsConfig, PathMetrics, SafetyParams};
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanError, PlanOutcome, PlanRequest, validate_request};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 
@@ -126,8 +127,8 @@ struct RecordPlan<'a> {
     grid: &'a OccupancyGrid,
 }
 
-impl antnav_plan::PlanObserver for RecordPlan<'_> {
-    fn on_iteration(&mut self, snapshot: &antnav_plan::IterationSnapshot<'_>) {
+impl antnav_planners::PlanObserver for RecordPlan<'_> {
+    fn on_iteration(&mut self, snapshot: &antnav_planners::IterationSnapshot<'_>) {
         use antnav_scenario::RunObserver;
         self.observer.on_plan_iteration(snapshot, self.grid);
     }
@@ -341,7 +342,7 @@ fn blame_inflation(
 /// (an any-angle path's segments included, `traced_cells`) to the nearest obstacle cell centre of
 /// the map before inflation (infinite with no obstacle).
 fn min_clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
-    antnav_plan::postprocess::traced_cells(path)
+    antnav_grid::path::traced_cells(path)
         .into_iter()
         .map(|c| distance.distance_m(c))
         .fold(f64::INFINITY, f64::min)
@@ -844,7 +845,7 @@ fn print_detail(
     if small {
         let mut on_path = vec![false; grid.len()];
         // The cells the path sweeps (an any-angle path's segments, a grid path's cells).
-        for c in antnav_plan::postprocess::traced_cells(&o.path) {
+        for c in antnav_grid::path::traced_cells(&o.path) {
             on_path[grid.index(c)] = true;
         }
         for y in (0..grid.height()).rev() {

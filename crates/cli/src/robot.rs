@@ -73,6 +73,6 @@ pub fn default_calibration(robot: &DiffDriveModel) -> Result<EnergyCalibration> 
 /// The default energy basis's constants for `robot`.
 pub fn default_energy_constants(
     robot: &DiffDriveModel,
-) -> Result<antnav_plan::metrics::RobotEnergyConstants> {
+) -> Result<antnav_metrics::RobotEnergyConstants> {
     Ok(default_calibration(robot)?.constants(EnergyBasis::default()))
 }

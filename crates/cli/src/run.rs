@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use antnav_grid::DiagonalRule;
-use antnav_plan::postprocess::PostProcess;
+use antnav_postprocess::PostProcess;
 use antnav_scenario::{EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
 use anyhow::{Context, Result, bail};
 

@@ -8,7 +8,7 @@
 mod common;
 use common::{antnav, repo, text};
 
-use antnav_plan::registry;
+use antnav_planners as registry;
 
 #[test]
 fn planners_lists_every_name_with_its_description() {

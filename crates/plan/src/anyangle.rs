@@ -4,7 +4,7 @@
 //!
 //! Both are A* over the cells of the 8-connected grid (the same moves and diagonal rule as
 //! [`crate::search`]) in which a cell's parent need not be a neighbour: when the parent of the
-//! expanded cell `s` sees a neighbour `s'` ([`crate::postprocess::line_of_sight`] under the
+//! expanded cell `s` sees a neighbour `s'` ([`antnav_grid::path::line_of_sight`] under the
 //! request's diagonal rule), `s'` is offered the straight segment from that parent ("path 2"
 //! of the papers) instead of the step from `s` ("path 1"). Costs are Euclidean lengths between
 //! cell centres (Eq. 18–19 for any segment), the heuristic is the Euclidean distance to the
@@ -16,7 +16,7 @@
 //! cost, it could close above the 8-connected optimum: the property test found a 4x6 grid
 //! where the published rule gives 4√2 = 5.66 and A* 2 + 2√2 = 4.83.
 //!
-//! **Clearance.** A segment is acceptable where [`crate::postprocess::line_of_sight`] says so:
+//! **Clearance.** A segment is acceptable where [`antnav_grid::path::line_of_sight`] says so:
 //! every cell it passes through is free; where it passes exactly through a cell corner,
 //! without corner cutting both side cells there must be free (as for one diagonal step of
 //! [`antnav_grid::OccupancyGrid::can_step`]: the segment touches no blocked cell at all),
@@ -26,7 +26,7 @@
 //! **The path.** [`crate::PlanOutcome::path`] holds the vertices only (start, the corners,
 //! goal), joined by straight segments; consecutive vertices are in general not 8-adjacent.
 //! `length_m` is the Euclidean sum of the segments and `turns` counts the vertices where the
-//! direction changes ([`crate::metrics::count_turns`]); [`crate::postprocess::traced_cells`]
+//! direction changes ([`antnav_grid::path::count_turns`]); [`antnav_grid::path::traced_cells`]
 //! gives the cells the segments sweep.
 //!
 //! **Tie-breaking (deterministic).** As the exact searches: lowest `f = g + h`, then highest
@@ -40,11 +40,11 @@ use std::collections::BinaryHeap;
 
 use antnav_grid::GridCoord;
 
-use crate::metrics::{count_turns, path_length_m};
-use crate::postprocess::line_of_sight;
 use crate::{
     PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats, Planner, validate_request,
 };
+use antnav_grid::path::line_of_sight;
+use antnav_grid::path::{count_turns, path_length_m};
 
 /// How often (in expansions) the cancel flag is read.
 const CANCEL_CHECK_INTERVAL: u64 = 256;

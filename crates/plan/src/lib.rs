@@ -1,8 +1,12 @@
-//! Global planners on occupancy grids and the paper's path metrics.
+//! The planning interface of antnav and its exact planners.
 //!
 //! Every planner implements [`Planner`]: it takes a [`PlanRequest`] (grid, start, goal, diagonal
 //! rule, budget), a seed and an observer, and returns a [`PlanOutcome`] or a typed [`PlanError`].
-//! Planners do no file IO and read no clock: the caller measures compute time.
+//! Planners do no file IO and read no clock: the caller measures compute time. This crate holds
+//! the interface, the statistics every iterative planner reports ([`stats`]), the exact
+//! searches A* and Dijkstra ([`search`]) and the any-angle Theta* and Lazy Theta*
+//! ([`anyangle`]); the colony, GA and PSO live in crates of their own, and `antnav-planners`
+//! names them all.
 
 mod request;
 
@@ -11,14 +15,9 @@ pub use request::{
     PlanOutcome, PlanRequest, PlanStats, Planner, check_endpoints, validate_request,
 };
 
-pub mod aco;
 pub mod anyangle;
-pub mod evolve;
-pub mod metrics;
-pub mod postprocess;
-pub mod registry;
 pub mod search;
-pub mod summary;
+pub mod stats;
 
 pub use anyangle::{LazyThetaStar, ThetaStar};
 pub use search::{AStar, Dijkstra};

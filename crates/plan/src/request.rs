@@ -180,9 +180,9 @@ pub struct PlanOutcome {
     /// The path's points from start to goal inclusive, joined by straight segments between
     /// cell centres. Grid planners (A*, Dijkstra, the colonies, GA, PSO) give every cell, each
     /// 8-adjacent to the next and legal under the request's diagonal rule; the any-angle
-    /// planners (Theta*, Lazy Theta*, [`crate::anyangle`]) give only the vertices, each segment
-    /// with line of sight under the rule ([`crate::postprocess::line_of_sight`]).
-    /// [`crate::postprocess::traced_cells`] turns either into the cells the path passes through.
+    /// planners (Theta*, Lazy Theta*, [`antnav_plan::anyangle`]) give only the vertices, each segment
+    /// with line of sight under the rule ([`antnav_grid::path::line_of_sight`]).
+    /// [`antnav_grid::path::traced_cells`] turns either into the cells the path passes through.
     pub path: Vec<GridCoord>,
     /// Path length (Eq. 18–19), m: the Euclidean sum of the segments times the resolution
     /// (grid steps of 1 and √2 cells).

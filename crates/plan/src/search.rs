@@ -38,10 +38,10 @@ use std::sync::Mutex;
 
 use antnav_grid::{CellState, DiagonalRule, GridCoord, MOVES, OccupancyGrid, reach};
 
-use crate::metrics::{count_turns, path_length_m};
 use crate::{
     PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats, Planner, check_endpoints,
 };
+use antnav_grid::path::{count_turns, path_length_m};
 
 /// How often (in expansions) the cancel flag is read.
 const CANCEL_CHECK_INTERVAL: u64 = 256;

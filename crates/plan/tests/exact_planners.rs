@@ -3,8 +3,8 @@
 use std::sync::atomic::AtomicBool;
 
 use antnav_grid::CellState::{self, Free as F, Occupied as O, Unknown as U};
+use antnav_grid::path::{count_turns, path_length_m};
 use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
-use antnav_plan::metrics::{count_turns, path_length_m};
 use antnav_plan::search::{GridSearch, octile_distance_cells};
 use antnav_plan::{
     AStar, Budget, Dijkstra, NoopObserver, PlanError, PlanOutcome, PlanRequest, Planner,

@@ -9,7 +9,7 @@ root="$(cd "$here/../../.." && pwd)"
 out="${CARGO_TARGET_DIR:-$root/target}/record-check"
 rm -rf "$out"
 mkdir -p "$out"
-(cd "$root" && cargo run -q -p antnav-record --example record_office -- "$out" \
+(cd "$root" && cargo run -q -p antnav-scenario --example record_office -- "$out" \
   --iterations 20 --ants 10 --drive-s 10)
 drive_topics=/map,/map/inflated,/tf,/plan/path,/plan/smoothed,/executed/path,/scene,/colony/best_path,/colony/pheromone,/colony/stats,/cmd_vel,/odom,/wheels/left,/wheels/right,/power,/contacts,/metrics
 "$here/validate.sh" --expect-topics "$drive_topics" "$out/office.mcap" "$out/office.rrd"

@@ -14,7 +14,8 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use antnav_grid::{GridCoord, OccupancyGrid};
-use antnav_plan::{NoopObserver, PlanRequest, registry};
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanRequest};
 use antnav_scenario::PairsFile;
 use criterion::{Criterion, criterion_main};
 

@@ -118,7 +118,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     (s.x_m - spec.goal_m[0]).hypot(s.y_m - spec.goal_m[1])
                 });
                 let yaw_err = match (last, spec.goal_yaw_rad) {
-                    (Some(s), Some(g)) => antnav_plan::metrics::wrap_angle_rad(s.yaw_rad - g).abs(),
+                    (Some(s), Some(g)) => antnav_math::wrap_angle_rad(s.yaw_rad - g).abs(),
                     _ => f64::NAN,
                 };
                 println!(

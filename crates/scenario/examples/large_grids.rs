@@ -44,7 +44,8 @@ use std::time::Instant;
 
 use antnav_grid::io::movingai::{read_map, read_scen};
 use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
-use antnav_plan::{NoopObserver, PlanOutcome, PlanRequest, registry};
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanOutcome, PlanRequest};
 use antnav_scenario::{PairsFile, RunSpec};
 
 type Error = Box<dyn std::error::Error>;

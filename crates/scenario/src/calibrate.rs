@@ -13,7 +13,7 @@
 //! `μ1` (per radian of heading change) stays 0: `E_θ = P·θ/ω` already charges every radian
 //! turned in place, and a non-zero `μ1` would count rotation twice.
 
-use antnav_plan::metrics::RobotEnergyConstants;
+use antnav_metrics::RobotEnergyConstants;
 use antnav_robot::DiffDriveModel;
 use antnav_sim::{DriveCommand, Sim, SimConfig};
 use antnav_world::{Bounds, World};

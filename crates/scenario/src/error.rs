@@ -45,7 +45,7 @@ pub enum ScenarioError {
     Sim(#[from] antnav_sim::SimError),
     /// A planner, its parameters or the post-processing refused the request.
     #[error(transparent)]
-    Plan(#[from] antnav_plan::PlanError),
+    Plan(#[from] antnav_planners::PlanError),
     /// The tracker refused its parameters.
     #[error(transparent)]
     Track(#[from] antnav_track::TrackError),

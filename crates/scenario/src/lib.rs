@@ -2,8 +2,8 @@
 //! executed result out.
 //!
 //! - [`run()`] does world → rasterise (the world's resolution, 0.05 m by default) → inflate by
-//!   the robot's radius → plan (any planner name of `antnav_plan::registry`, with overrides) →
-//!   post-process (`antnav_plan::postprocess`) → drive with regulated pure pursuit
+//!   the robot's radius → plan (any planner name of `antnav_planners::registry`, with overrides) →
+//!   post-process (`antnav_postprocess`) → drive with regulated pure pursuit
 //!   (`antnav_track`) at 20 Hz over the 200 Hz simulation (`antnav_sim`) → [`RunResult`].
 //! - [`calibrate()`] drives the simulated robot on an empty floor and returns the constants of
 //!   the paper's analytic energy (Eq. 24–28), so the analytic E and `ieaco-r`'s R use the robot

@@ -5,7 +5,7 @@
 //! give a byte-identical MCAP file.
 
 use antnav_grid::OccupancyGrid;
-use antnav_plan::IterationSnapshot;
+use antnav_planners::IterationSnapshot;
 use antnav_record::{
     ColonyIteration, ContactSample, MapLayer, PathKind, RecordError, Recorder, RobotSample,
     RobotShape, WheelSample,

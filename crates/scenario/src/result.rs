@@ -78,7 +78,7 @@ pub struct RunResult {
     pub travel_time_s: f64,
     /// Simulated time spent turning in place, s (see [`crate::RotationThresholds`]).
     pub rotation_time_s: f64,
-    /// Turns of the planned path (post-processed, the turn rule of `antnav_plan::postprocess`).
+    /// Turns of the planned path (post-processed, the turn rule of `antnav_postprocess`).
     pub turns_planned: Option<usize>,
     /// Turns of the executed trajectory, same rule.
     pub turns_executed: usize,

@@ -11,9 +11,10 @@ use std::time::Instant;
 
 use antnav_grid::distance::distance_transform;
 use antnav_grid::{CellState, DiagonalRule, DistanceField, GridCoord, OccupancyGrid, inflate};
-use antnav_plan::metrics::{self, MetricsConfig, ObjectiveWeights, SafetyParams};
-use antnav_plan::postprocess::{self, PostProcess, Processed, SmoothParams};
-use antnav_plan::{IterationSnapshot, PlanError, PlanObserver, PlanRequest, registry};
+use antnav_metrics::{self as metrics, MetricsConfig, ObjectiveWeights, SafetyParams};
+use antnav_planners as registry;
+use antnav_planners::{IterationSnapshot, PlanError, PlanObserver, PlanRequest};
+use antnav_postprocess::{self as postprocess, PostProcess, Processed, SmoothParams};
 use antnav_robot::DiffDriveModel;
 use antnav_sim::{DriveCommand, Sim, SimConfig, SimStep};
 use antnav_track::{
@@ -65,7 +66,7 @@ pub struct RunSpec {
     pub goal_m: [f64; 2],
     /// Goal heading, rad; `None`: no final heading is required.
     pub goal_yaw_rad: Option<f64>,
-    /// Planner name (see `antnav_plan::registry`).
+    /// Planner name (see `antnav_planners::registry`).
     pub planner: String,
     /// Planner parameter overrides, `(key, value)`.
     pub overrides: Vec<(String, String)>,
@@ -771,10 +772,10 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
     // heading; one stop-and-go (μ2) for the start from rest and the stop at the goal; and the
     // time the approach regulation adds at the end, charged at the power at rest.
     let planned_quality = &processed.after;
-    let align_rad = metrics::wrap_angle_rad(first_heading - start_yaw).abs()
+    let align_rad = antnav_math::wrap_angle_rad(first_heading - start_yaw).abs()
         + spec
             .goal_yaw_rad
-            .map_or(0.0, |g| metrics::wrap_angle_rad(g - last_heading).abs());
+            .map_or(0.0, |g| antnav_math::wrap_angle_rad(g - last_heading).abs());
     let planned_length_m = polyline_length(&path_m);
     let approach_s = approach_extra_time_s(planned_length_m, &tracker_params, cruise_mps);
     let analytic = predicted_energy(

@@ -58,7 +58,7 @@ fn assert_at_goal(spec: &RunSpec, out: &RunOutput, xy: f64, yaw: f64) {
     let d = (last.x_m - spec.goal_m[0]).hypot(last.y_m - spec.goal_m[1]);
     assert!(d <= xy, "ended {d} m from the goal");
     if let Some(g) = spec.goal_yaw_rad {
-        let e = antnav_plan::metrics::wrap_angle_rad(last.yaw_rad - g).abs();
+        let e = antnav_math::wrap_angle_rad(last.yaw_rad - g).abs();
         assert!(e <= yaw, "ended {e} rad off the goal heading");
     }
 }

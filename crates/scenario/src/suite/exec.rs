@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use antnav_plan::{IterationSnapshot, PlanObserver, PlanRequest};
+use antnav_planners::{IterationSnapshot, PlanObserver, PlanRequest};
 use rayon::prelude::*;
 
 use super::SuiteError;

@@ -36,7 +36,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use antnav_grid::DiagonalRule;
-use antnav_plan::postprocess::PostProcess;
+use antnav_postprocess::PostProcess;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 

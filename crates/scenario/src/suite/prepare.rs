@@ -6,9 +6,9 @@ use std::path::Path;
 use antnav_grid::io::{matrix, movingai, ros};
 use antnav_grid::numbering::coord_from_paper_number;
 use antnav_grid::{GridCoord, OccupancyGrid, inflate};
-use antnav_plan::aco::AcoPlanner;
-use antnav_plan::metrics::MetricsConfig;
-use antnav_plan::{NoopObserver, PlanError, PlanRequest, Planner, check_endpoints, registry};
+use antnav_metrics::MetricsConfig;
+use antnav_planners as registry;
+use antnav_planners::{NoopObserver, PlanError, PlanRequest, Planner, check_endpoints};
 use antnav_robot::DiffDriveModel;
 use antnav_world::{Bounds, World};
 use nalgebra::Point2;
@@ -414,9 +414,10 @@ pub fn prepare(
             }
         };
         // Planner names and overrides: build each once (plan scenarios keep them).
-        let needs_objective = def.planners.iter().any(|p| {
-            AcoPlanner::preset(p, &def.overrides_for(p)).is_ok_and(|a| a.config().objective_ranking)
-        });
+        let needs_objective = def
+            .planners
+            .iter()
+            .any(|p| registry::needs_objective(p, &def.overrides_for(p)));
         if needs_objective {
             let objective = match calibrated.iter().find(|(r, _)| *r == def.robot) {
                 Some((_, o)) => *o,

@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use antnav_plan::summary::{OPTIMUM_TOLERANCE, Spread};
+use antnav_metrics::summary::{OPTIMUM_TOLERANCE, Spread};
 
 use super::results::{ResultsSet, Row, ScenarioMeta};
 
