@@ -62,6 +62,7 @@
 //! Everything is deterministic: the blocks, the lattice and the search depend on the map and
 //! the request only, the colony on the seed as usual.
 
+use antnav_plan::{ParamError, Stopped};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 
@@ -317,12 +318,11 @@ impl Lattice {
             }
         }
         let resolution_m = grid.resolution_m() * blocks.factor as f64 / 2.0;
-        let lattice = OccupancyGrid::from_cells(lw, lh, resolution_m, cells).map_err(|e| {
-            PlanError::InvalidParameter {
+        let lattice =
+            OccupancyGrid::from_cells(lw, lh, resolution_m, cells).map_err(|e| ParamError {
                 name: "coarse-max-cells",
                 reason: format!("the coarse lattice cannot be built: {e}"),
-            }
-        })?;
+            })?;
         Ok(Self {
             grid: lattice,
             start: GridCoord::new(2 * bs.0, 2 * bs.1),
@@ -649,9 +649,10 @@ fn with_budget_left<'a>(
     if let Some(cap) = request.budget.max_expansions {
         let left = cap.saturating_sub(spent.nodes_expanded);
         if left == 0 {
-            return Err(PlanError::BudgetExhausted {
+            return Err(Stopped::BudgetExhausted {
                 expanded: spent.nodes_expanded,
-            });
+            }
+            .into());
         }
         level.budget.max_expansions = Some(left);
     }
@@ -661,9 +662,10 @@ fn with_budget_left<'a>(
 /// A level's error with the expansions of the levels before it added to its count.
 fn spent_before(e: PlanError, spent: &PlanStats) -> PlanError {
     match e {
-        PlanError::BudgetExhausted { expanded } => PlanError::BudgetExhausted {
+        PlanError::Stopped(Stopped::BudgetExhausted { expanded }) => Stopped::BudgetExhausted {
             expanded: expanded + spent.nodes_expanded,
-        },
+        }
+        .into(),
         e => e,
     }
 }
@@ -706,7 +708,7 @@ fn plan_on_lattice(
         let mut steps = 0;
         match super::engine::run_counting(inner, &coarse_request, seed, &mut on_fine, &mut steps) {
             Ok(o) => (o.path, o.stats),
-            Err(PlanError::NoPath { .. } | PlanError::NoAntSucceeded { .. }) => {
+            Err(PlanError::NoPath(_) | PlanError::Stopped(Stopped::NoAntSucceeded { .. })) => {
                 spent.nodes_expanded += steps;
                 return Ok(None);
             }
@@ -716,7 +718,7 @@ fn plan_on_lattice(
     let mut radius = 1;
     while radius <= MAX_CORRIDOR_RADIUS_BLOCKS {
         if request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         let mask = lattice.corridor_blocks(&route, radius);
         let (path, expanded) = shortest_fewest_turns(
@@ -757,9 +759,10 @@ fn plan_on_lattice(
             }));
         }
         if budget_spent {
-            return Err(PlanError::BudgetExhausted {
+            return Err(Stopped::BudgetExhausted {
                 expanded: stats.nodes_expanded,
-            });
+            }
+            .into());
         }
         radius *= 2;
     }
@@ -999,7 +1002,10 @@ mod tests {
             &mut antnav_plan::NoopObserver,
             &mut steps,
         );
-        assert!(matches!(result, Err(PlanError::NoAntSucceeded { .. })));
+        assert!(matches!(
+            result,
+            Err(PlanError::Stopped(Stopped::NoAntSucceeded { .. }))
+        ));
         // Every ant stops at the cap of 2 steps, 11 cells from T.
         assert_eq!(steps, 5 + 7 * 3 * 2);
     }
@@ -1019,11 +1025,13 @@ mod tests {
         };
         assert!(matches!(
             run(&request),
-            Err(PlanError::NoAntSucceeded { .. })
+            Err(PlanError::Stopped(Stopped::NoAntSucceeded { .. }))
         ));
         request.budget.max_expansions = Some(60);
         match run(&request) {
-            Err(PlanError::BudgetExhausted { expanded }) => assert!(expanded >= 60, "{expanded}"),
+            Err(PlanError::Stopped(Stopped::BudgetExhausted { expanded })) => {
+                assert!(expanded >= 60, "{expanded}")
+            }
             other => panic!("expected the budget to run out, got {other:?}"),
         }
     }

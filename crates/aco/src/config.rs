@@ -7,8 +7,9 @@
 
 use antnav_grid::OccupancyGrid;
 use antnav_metrics::MetricsConfig;
-use antnav_plan::PlanError;
+use antnav_params::ParamError;
 
+use super::parameters::PARAMETERS;
 use super::variants::VariantConfig;
 
 /// The baseline heuristic of Eq. 3, used when the multi-objective heuristic (Sec. 4.4) is off.
@@ -391,56 +392,6 @@ impl AcoConfig {
     /// missed two braided mazes; README.md has the figures on the maps judged afterwards.
     pub const NAV_LOCAL_SEARCH_WINDOW: usize = 16;
 
-    /// Every parameter name [`AcoConfig::set`] accepts.
-    pub const PARAMETER_NAMES: &'static [&'static str] = &[
-        "ants",
-        "iterations",
-        "alpha",
-        "beta",
-        "rho",
-        "q",
-        "tau-initial",
-        "heuristic",
-        "nonuniform-pheromone",
-        "epsilon-greedy",
-        "epsilon-peak",
-        "epsilon-centre",
-        "adaptive-exponents",
-        "alpha-offset",
-        "multi-objective-heuristic",
-        "turn-angle",
-        "delta-rule",
-        "delta1",
-        "delta2",
-        "delta-at",
-        "angle-weight",
-        "dynamic-update",
-        "dynamic-until",
-        "mmas",
-        "deposit",
-        "rank-width",
-        "elitist-weight",
-        "tau-min-rule",
-        "p-best",
-        "mmas-restart",
-        "mmas-init-max",
-        "objective-ranking",
-        "h-length",
-        "h-safety",
-        "h-energy",
-        "safety-radius",
-        "max-steps",
-        "weight-cache",
-        "dead-end",
-        "local-search-window",
-        "local-search-scope",
-        "coarse",
-        "coarse-max-cells",
-        "turn-smoothing",
-        "turn-band-cells",
-        "stall-iterations",
-    ];
-
     /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
     /// parameters with ρ = 0.3 and the `inverse-goal-distance` heuristic.
     pub fn aco() -> Self {
@@ -612,208 +563,21 @@ impl AcoConfig {
         Some(c)
     }
 
-    /// Every parameter name [`AcoConfig::set`] accepts: [`AcoConfig::PARAMETER_NAMES`], then
-    /// the variants' options ([`VariantConfig::PARAMETER_NAMES`]).
-    pub fn all_parameter_names() -> &'static [&'static str] {
-        static ALL: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
-            AcoConfig::PARAMETER_NAMES
-                .iter()
-                .chain(VariantConfig::PARAMETER_NAMES)
-                .copied()
-                .collect()
-        });
-        &ALL
+    /// Every parameter name [`AcoConfig::set`] accepts, the variants' options last (the rows
+    /// of [`PARAMETERS`]).
+    pub fn parameter_names() -> Vec<&'static str> {
+        PARAMETERS.names()
     }
 
-    /// Sets the parameter `key` (as the CLI spells it) from text.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), PlanError> {
-        let v = value.trim();
-        if VariantConfig::knows(key) {
-            return self.variant.set(key, v);
-        }
-        match key {
-            "ants" => self.ants = parse_count("ants", v)?,
-            "iterations" => self.iterations = parse_count("iterations", v)?,
-            "alpha" => self.alpha = parse_f64("alpha", v)?,
-            "beta" => self.beta = parse_f64("beta", v)?,
-            "rho" => self.rho = parse_f64("rho", v)?,
-            "q" => self.q = parse_f64("q", v)?,
-            "tau-initial" => self.tau_initial = parse_f64("tau-initial", v)?,
-            "heuristic" => {
-                self.heuristic = match v {
-                    "inverse-step" => BaseHeuristic::InverseStep,
-                    "inverse-goal-distance" => BaseHeuristic::InverseGoalDistance,
-                    _ => {
-                        return Err(bad_choice(
-                            "heuristic",
-                            v,
-                            "inverse-step, inverse-goal-distance",
-                        ));
-                    }
-                }
-            }
-            "nonuniform-pheromone" => {
-                self.nonuniform_pheromone = parse_bool("nonuniform-pheromone", v)?
-            }
-            "epsilon-greedy" => self.epsilon_greedy = parse_bool("epsilon-greedy", v)?,
-            "epsilon-peak" => self.epsilon_peak = parse_f64("epsilon-peak", v)?,
-            "epsilon-centre" => self.epsilon_centre = parse_f64("epsilon-centre", v)?,
-            "adaptive-exponents" => self.adaptive_exponents = parse_bool("adaptive-exponents", v)?,
-            "alpha-offset" => self.alpha_offset = parse_f64("alpha-offset", v)?,
-            "multi-objective-heuristic" => {
-                self.multi_objective_heuristic = parse_bool("multi-objective-heuristic", v)?
-            }
-            "turn-angle" => {
-                self.turn_angle = match v {
-                    "s-j-t" => TurnAngle::StartTarget,
-                    "heading-change" => TurnAngle::HeadingChange,
-                    _ => return Err(bad_choice("turn-angle", v, "s-j-t, heading-change")),
-                }
-            }
-            "delta-rule" => {
-                self.delta_rule = match v {
-                    "adaptive" => DeltaRule::Adaptive,
-                    "adaptive-exponent" => DeltaRule::AdaptiveExponent,
-                    "adaptive-iteration" => DeltaRule::AdaptiveIteration,
-                    "fixed" => DeltaRule::Fixed,
-                    _ => {
-                        return Err(bad_choice(
-                            "delta-rule",
-                            v,
-                            "adaptive, adaptive-exponent, adaptive-iteration, fixed",
-                        ));
-                    }
-                }
-            }
-            "delta1" => self.delta1 = parse_f64("delta1", v)?,
-            "delta2" => self.delta2 = parse_f64("delta2", v)?,
-            "delta-at" => {
-                self.delta_at = match v {
-                    "candidate" => DeltaAt::Candidate,
-                    "current" => DeltaAt::Current,
-                    _ => return Err(bad_choice("delta-at", v, "candidate, current")),
-                }
-            }
-            "angle-weight" => self.angle_weight = parse_f64("angle-weight", v)?,
-            "dynamic-update" => self.dynamic_update = parse_bool("dynamic-update", v)?,
-            "dynamic-until" => self.dynamic_until = parse_f64("dynamic-until", v)?,
-            "mmas" => self.mmas = parse_bool("mmas", v)?,
-            "deposit" => {
-                self.deposit = match v {
-                    "all" => DepositRule::All,
-                    "iteration-best" => DepositRule::IterationBest,
-                    "best-so-far" => DepositRule::BestSoFar,
-                    "rank" => DepositRule::Rank,
-                    "elitist" => DepositRule::Elitist,
-                    "mmas-schedule" => DepositRule::MmasSchedule,
-                    _ => {
-                        return Err(bad_choice(
-                            "deposit",
-                            v,
-                            "all, iteration-best, best-so-far, rank, elitist, mmas-schedule",
-                        ));
-                    }
-                }
-            }
-            "rank-width" => self.rank_width = parse_count("rank-width", v)?,
-            "elitist-weight" => {
-                self.elitist_weight = if v == "auto" {
-                    None
-                } else {
-                    Some(parse_f64("elitist-weight", v)?)
-                }
-            }
-            "tau-min-rule" => {
-                self.tau_min_rule = match v {
-                    "free-cells" => TauMinRule::FreeCells,
-                    "p-best" => TauMinRule::PBest,
-                    _ => return Err(bad_choice("tau-min-rule", v, "free-cells, p-best")),
-                }
-            }
-            "p-best" => self.p_best = parse_f64("p-best", v)?,
-            "mmas-init-max" => self.mmas_init_max = parse_bool("mmas-init-max", v)?,
-            "mmas-restart" => {
-                self.mmas_restart = match v {
-                    "off" => MmasRestart::Off,
-                    "branching" => MmasRestart::Branching,
-                    _ => return Err(bad_choice("mmas-restart", v, "off, branching")),
-                }
-            }
-            "objective-ranking" => self.objective_ranking = parse_bool("objective-ranking", v)?,
-            "h-length" => self.objective.weights.h_length = parse_f64("h-length", v)?,
-            "h-safety" => self.objective.weights.h_safety = parse_f64("h-safety", v)?,
-            "h-energy" => self.objective.weights.h_energy = parse_f64("h-energy", v)?,
-            "safety-radius" => {
-                self.objective.safety.safety_radius_m = parse_f64("safety-radius", v)?
-            }
-            "max-steps" => {
-                self.max_steps = if v == "auto" {
-                    None
-                } else {
-                    Some(parse_count("max-steps", v)?)
-                }
-            }
-            "weight-cache" => {
-                self.weight_cache = match v {
-                    "auto" => WeightCache::Auto,
-                    "table" => WeightCache::Table,
-                    "on-demand" => WeightCache::OnDemand,
-                    _ => return Err(bad_choice("weight-cache", v, "auto, table, on-demand")),
-                }
-            }
-            "local-search-window" => {
-                self.local_search_window = parse_count("local-search-window", v)?
-            }
-            "local-search-scope" => {
-                self.local_search_scope = match v {
-                    "ants" => LocalSearchScope::Ants,
-                    "final" => LocalSearchScope::Final,
-                    "iteration-best" => LocalSearchScope::IterationBest,
-                    _ => {
-                        return Err(bad_choice(
-                            "local-search-scope",
-                            v,
-                            "ants, final, iteration-best",
-                        ));
-                    }
-                }
-            }
-            "coarse" => {
-                self.coarse.enabled = match v {
-                    "off" => false,
-                    "auto" => true,
-                    _ => return Err(bad_choice("coarse", v, "off, auto")),
-                }
-            }
-            "coarse-max-cells" => self.coarse.max_cells = parse_count("coarse-max-cells", v)?,
-            "turn-smoothing" => self.turn_smoothing = parse_bool("turn-smoothing", v)?,
-            "turn-band-cells" => self.turn_band_cells = parse_count("turn-band-cells", v)?,
-            "stall-iterations" => self.stall_iterations = parse_count("stall-iterations", v)?,
-            "dead-end" => {
-                self.dead_end = match v {
-                    "backtrack" => DeadEnd::Backtrack,
-                    "die" => DeadEnd::Die,
-                    _ => return Err(bad_choice("dead-end", v, "backtrack, die")),
-                }
-            }
-            other => {
-                return Err(PlanError::InvalidParameter {
-                    name: "parameter",
-                    reason: format!(
-                        "unknown ACO parameter `{other}` (known: {})",
-                        Self::all_parameter_names().join(", ")
-                    ),
-                });
-            }
-        }
-        Ok(())
+    /// Sets the parameter `key` (as the CLI spells it) from text, through [`PARAMETERS`]; an
+    /// unknown key lists the known ones.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+        PARAMETERS.set(self, key, value)
     }
 
     /// This configuration with every `(key, value)` applied in order, then validated.
-    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, PlanError> {
-        for (k, v) in overrides {
-            self.set(k.trim(), v)?;
-        }
+    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, ParamError> {
+        PARAMETERS.apply(&mut self, overrides)?;
         self.validate()?;
         Ok(self)
     }
@@ -821,36 +585,8 @@ impl AcoConfig {
     /// Rejects parameters the equations cannot take, naming the parameter as the CLI spells
     /// it: M = 0, K = 0, ρ outside (0, 1) (and ρ(k) of Eq. 14 reaching 1), negative or
     /// non-finite α, β, weights, Q ≤ 0, τ_initial ≤ 0, δ1 + δ2 ≠ 1, NaN anywhere.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        if self.ants == 0 {
-            return Err(invalid("ants", "M must be at least 1".into()));
-        }
-        if self.iterations == 0 {
-            return Err(invalid("iterations", "K must be at least 1".into()));
-        }
-        non_negative("alpha", self.alpha)?;
-        non_negative("beta", self.beta)?;
-        positive("q", self.q)?;
-        positive("tau-initial", self.tau_initial)?;
-        if !(self.rho.is_finite() && self.rho > 0.0 && self.rho < 1.0) {
-            return Err(invalid(
-                "rho",
-                format!("{} is not in (0, 1) (Eq. 4)", self.rho),
-            ));
-        }
-        unit_interval("epsilon-peak", self.epsilon_peak)?;
-        unit_interval("epsilon-centre", self.epsilon_centre)?;
-        if !(self.alpha_offset.is_finite() && self.alpha_offset >= 1.0) {
-            return Err(invalid(
-                "alpha-offset",
-                format!(
-                    "{} is below 1, so α(k) of Eq. 10 would turn negative",
-                    self.alpha_offset
-                ),
-            ));
-        }
-        unit_interval("delta1", self.delta1)?;
-        unit_interval("delta2", self.delta2)?;
+    pub fn validate(&self) -> Result<(), ParamError> {
+        PARAMETERS.check(self)?;
         if (self.delta1 + self.delta2 - 1.0).abs() > 1e-9 {
             return Err(invalid(
                 "delta2",
@@ -860,8 +596,6 @@ impl AcoConfig {
                 ),
             ));
         }
-        non_negative("angle-weight", self.angle_weight)?;
-        unit_interval("dynamic-until", self.dynamic_until)?;
         if self.dynamic_update {
             // ρ(k) of Eq. 14 peaks just below ρ (1 + until).
             let peak = self.rho * (1.0 + self.dynamic_until);
@@ -875,10 +609,6 @@ impl AcoConfig {
                 ));
             }
         }
-        non_negative("h-length", self.objective.weights.h_length)?;
-        non_negative("h-safety", self.objective.weights.h_safety)?;
-        non_negative("h-energy", self.objective.weights.h_energy)?;
-        non_negative("safety-radius", self.objective.safety.safety_radius_m)?;
         if self.objective_ranking {
             let w = &self.objective.weights;
             if w.h_length + w.h_safety + w.h_energy <= 0.0 {
@@ -890,36 +620,12 @@ impl AcoConfig {
             self.objective.energy_constants()?;
             self.objective.safety.validate()?;
         }
-        if self.rank_width == 0 {
-            return Err(invalid("rank-width", "the rank deposit needs w ≥ 1".into()));
-        }
-        if let Some(e) = self.elitist_weight {
-            non_negative("elitist-weight", e)?;
-        }
-        if !(self.p_best.is_finite() && self.p_best > 0.0 && self.p_best < 1.0) {
-            return Err(invalid(
-                "p-best",
-                format!("{} is not in (0, 1)", self.p_best),
-            ));
-        }
-        if self.max_steps == Some(0) {
-            return Err(invalid(
-                "max-steps",
-                "the step cap must be at least 1".into(),
-            ));
-        }
-        if self.coarse.max_cells == 0 {
-            return Err(invalid(
-                "coarse-max-cells",
-                "the coarse lattice needs at least 1 cell".into(),
-            ));
-        }
         self.variant.validate()?;
         self.validate_variant_combinations()
     }
 
     /// Rejects combinations of a variant's rule with the IEACO rule it replaces.
-    fn validate_variant_combinations(&self) -> Result<(), PlanError> {
+    fn validate_variant_combinations(&self) -> Result<(), ParamError> {
         let v = &self.variant;
         if v.q0_rule != super::variants::Q0Rule::Off && self.epsilon_greedy {
             return Err(invalid(
@@ -949,71 +655,8 @@ impl AcoConfig {
     }
 }
 
-fn invalid(name: &'static str, reason: String) -> PlanError {
-    PlanError::InvalidParameter { name, reason }
-}
-
-fn bad_choice(name: &'static str, value: &str, known: &str) -> PlanError {
-    invalid(
-        name,
-        format!("unknown value `{value}` (expected one of {known})"),
-    )
-}
-
-fn parse_f64(name: &'static str, v: &str) -> Result<f64, PlanError> {
-    let x: f64 = v
-        .parse()
-        .map_err(|_| invalid(name, format!("`{v}` is not a number")))?;
-    if !x.is_finite() {
-        return Err(invalid(name, format!("`{v}` is not a finite number")));
-    }
-    Ok(x)
-}
-
-fn parse_count(name: &'static str, v: &str) -> Result<usize, PlanError> {
-    v.parse()
-        .map_err(|_| invalid(name, format!("`{v}` is not a non-negative whole number")))
-}
-
-fn parse_bool(name: &'static str, v: &str) -> Result<bool, PlanError> {
-    match v {
-        "true" | "on" | "yes" | "1" => Ok(true),
-        "false" | "off" | "no" | "0" => Ok(false),
-        _ => Err(invalid(
-            name,
-            format!("`{v}` is not a boolean (true/false)"),
-        )),
-    }
-}
-
-fn non_negative(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            name,
-            format!("{x} is not a finite non-negative number"),
-        ))
-    }
-}
-
-fn positive(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            name,
-            format!("{x} is not a finite positive number"),
-        ))
-    }
-}
-
-fn unit_interval(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && (0.0..=1.0).contains(&x) {
-        Ok(())
-    } else {
-        Err(invalid(name, format!("{x} is not in [0, 1]")))
-    }
+fn invalid(name: &'static str, reason: String) -> ParamError {
+    ParamError { name, reason }
 }
 
 #[cfg(test)]
@@ -1026,7 +669,7 @@ mod tests {
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect();
         match AcoConfig::ieaco().with_overrides(&o) {
-            Err(PlanError::InvalidParameter { name, .. }) => name,
+            Err(ParamError { name, .. }) => name,
             other => panic!("{overrides:?} must be rejected, got {other:?}"),
         }
     }
@@ -1158,7 +801,11 @@ mod tests {
             "alpha-offset" => "1.2",
             _ => "0.25",
         };
-        for name in AcoConfig::PARAMETER_NAMES {
+        // The colony's own rows, before the variants' (`variants` tests those).
+        let names = AcoConfig::parameter_names();
+        let first_variant = names.iter().position(|n| *n == "heuristic-decay").unwrap();
+        assert_eq!(first_variant, 46);
+        for name in &names[..first_variant] {
             let mut c = AcoConfig::ieaco();
             c.objective.energy = Some(crate::test_support::energy());
             let before = c.clone();
@@ -1182,14 +829,12 @@ mod tests {
     #[test]
     fn unknown_parameters_are_refused_with_the_known_ones() {
         for key in ["ant", "population", "Alpha", ""] {
-            let Err(PlanError::InvalidParameter { name, reason }) =
-                AcoConfig::ieaco().set(key, "1")
-            else {
+            let Err(ParamError { name, reason }) = AcoConfig::ieaco().set(key, "1") else {
                 panic!("`{key}` must be refused");
             };
             assert_eq!(name, "parameter");
             assert!(reason.contains(&format!("`{key}`")), "{reason}");
-            for known in AcoConfig::PARAMETER_NAMES {
+            for known in AcoConfig::parameter_names() {
                 assert!(reason.contains(known), "{reason}");
             }
         }

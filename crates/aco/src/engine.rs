@@ -27,6 +27,7 @@
 //! HGA-ACO's genetic step (`genetic`) draws from stream `k << 32 | 0xFFFF_FFFF`, after the
 //! walks, in one thread.
 
+use antnav_plan::Stopped;
 use std::sync::Mutex;
 
 use antnav_grid::distance::distance_transform;
@@ -218,7 +219,7 @@ pub(crate) fn run_counting(
 
     for k in 1..=big_k {
         if request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         let kk = k as f64;
         let (alpha, beta) = if config.adaptive_exponents {
@@ -554,14 +555,16 @@ pub(crate) fn run_counting(
     *steps += steps_total;
     let Some(best) = best else {
         if request.budget.is_spent(steps_total) {
-            return Err(PlanError::BudgetExhausted {
+            return Err(Stopped::BudgetExhausted {
                 expanded: steps_total,
-            });
+            }
+            .into());
         }
-        return Err(PlanError::NoAntSucceeded {
+        return Err(Stopped::NoAntSucceeded {
             iterations: iterations.len(),
             ants_failed,
-        });
+        }
+        .into());
     };
     let mut best = best;
     if config.local_search_window > 0 && config.local_search_scope == LocalSearchScope::Final {

@@ -29,6 +29,7 @@ mod ant;
 mod coarse;
 mod engine;
 mod local_search;
+mod parameters;
 mod pheromone;
 mod planner;
 #[cfg(test)]
@@ -41,5 +42,6 @@ pub use config::{
     AcoConfig, BaseHeuristic, CoarseConfig, DeadEnd, DeltaAt, DeltaRule, DepositRule,
     LocalSearchScope, MmasRestart, PRESET_NAMES, TauMinRule, TurnAngle, VARIANT_NAMES, WeightCache,
 };
+pub use parameters::PARAMETERS;
 pub use planner::AcoPlanner;
 pub use variants::{Q0Rule, RhoRule, VariantConfig};

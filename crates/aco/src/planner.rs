@@ -1,6 +1,7 @@
 //! The colony as a [`Planner`]: a preset's name and its validated configuration, and the one
 //! place that chooses between the plain colony and the coarse-to-fine one.
 
+use antnav_plan::ParamError;
 use antnav_plan::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner};
 
 use crate::config::{AcoConfig, PRESET_NAMES, VARIANT_NAMES};
@@ -36,7 +37,7 @@ impl AcoPlanner {
     /// The preset called `name` (see [`PRESET_NAMES`](crate::PRESET_NAMES)) with `overrides` (`key=value` pairs, as
     /// [`AcoConfig::set`] spells them) applied.
     pub fn preset(name: &str, overrides: &[(String, String)]) -> Result<Self, PlanError> {
-        let config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
+        let config = AcoConfig::preset(name).ok_or_else(|| ParamError {
             name: "planner",
             reason: format!("unknown ACO preset `{name}` (known: {})", known_presets()),
         })?;
@@ -51,7 +52,7 @@ impl AcoPlanner {
         overrides: &[(String, String)],
         objective: &antnav_metrics::MetricsConfig,
     ) -> Result<Self, PlanError> {
-        let mut config = AcoConfig::preset(name).ok_or_else(|| PlanError::InvalidParameter {
+        let mut config = AcoConfig::preset(name).ok_or_else(|| ParamError {
             name: "planner",
             reason: format!("unknown ACO preset `{name}` (known: {})", known_presets()),
         })?;

@@ -21,13 +21,13 @@
 //! Every detail the public descriptions leave open is marked **Guessed** where it is
 //! implemented. The per-iteration formulas are pure functions in [`super::schedule`].
 
+use antnav_params::ParamError;
 use std::f64::consts::FRAC_PI_4;
 
 use rand::Rng;
 use rand::rngs::ChaCha8Rng;
 
 use super::topology::{Topology, turn_class};
-use antnav_plan::PlanError;
 
 /// How the pseudo-random proportional rule's q0 (probability of the greedy move) is set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -178,39 +178,6 @@ impl Default for VariantConfig {
 pub const RHO_PATH_INDEX_MAX: f64 = 0.9;
 
 impl VariantConfig {
-    /// Every option [`VariantConfig::set`] accepts.
-    pub const PARAMETER_NAMES: &'static [&'static str] = &[
-        "heuristic-decay",
-        "angle-guidance",
-        "guidance-exponent",
-        "obstacle-exclusion",
-        "exclusion-radius",
-        "q0-rule",
-        "q0",
-        "rho-rule",
-        "rho-kappa",
-        "best-worst",
-        "tau-floor",
-        "path-index",
-        "k-length",
-        "k-smooth",
-        "k-energy",
-        "line-pheromone",
-        "candidate-limit",
-        "maaco-heuristic",
-        "w-hmax",
-        "w-hmin",
-        "turn-cost-weight",
-        "tie-break-turns",
-        "genetic",
-        "crossover-rate",
-        "mutation-rate",
-        "fitness-a",
-        "fitness-b",
-        "fitness-big-a",
-        "fitness-big-b",
-    ];
-
     /// IAACO's rules with Table 5's values (see [`super::AcoConfig::preset`]).
     pub fn iaaco() -> Self {
         Self {
@@ -258,126 +225,21 @@ impl VariantConfig {
         }
     }
 
-    /// True when `key` is one of [`VariantConfig::PARAMETER_NAMES`].
-    pub fn knows(key: &str) -> bool {
-        Self::PARAMETER_NAMES.contains(&key)
-    }
-
-    /// Sets the option `key` from text (the caller checked [`VariantConfig::knows`]).
-    pub fn set(&mut self, key: &str, v: &str) -> Result<(), PlanError> {
-        match key {
-            "heuristic-decay" => self.heuristic_decay = parse_bool("heuristic-decay", v)?,
-            "angle-guidance" => self.angle_guidance = parse_bool("angle-guidance", v)?,
-            "guidance-exponent" => self.guidance_exponent = parse_f64("guidance-exponent", v)?,
-            "obstacle-exclusion" => self.obstacle_exclusion = parse_bool("obstacle-exclusion", v)?,
-            "exclusion-radius" => self.exclusion_radius_m = parse_f64("exclusion-radius", v)?,
-            "q0-rule" => {
-                self.q0_rule = match v {
-                    "off" => Q0Rule::Off,
-                    "fixed" => Q0Rule::Fixed,
-                    "decay" => Q0Rule::Decay,
-                    "piecewise" => Q0Rule::Piecewise,
-                    _ => {
-                        return Err(invalid(
-                            "q0-rule",
-                            format!(
-                                "unknown value `{v}` (expected one of off, fixed, decay, piecewise)"
-                            ),
-                        ));
-                    }
-                }
-            }
-            "q0" => self.q0 = parse_f64("q0", v)?,
-            "rho-rule" => {
-                self.rho_rule = match v {
-                    "fixed" => RhoRule::Fixed,
-                    "path-index" => RhoRule::PathIndex,
-                    _ => {
-                        return Err(invalid(
-                            "rho-rule",
-                            format!("unknown value `{v}` (expected one of fixed, path-index)"),
-                        ));
-                    }
-                }
-            }
-            "rho-kappa" => self.rho_kappa = parse_f64("rho-kappa", v)?,
-            "best-worst" => self.best_worst = parse_bool("best-worst", v)?,
-            "tau-floor" => self.tau_floor = parse_f64("tau-floor", v)?,
-            "path-index" => self.path_index = parse_bool("path-index", v)?,
-            "k-length" => self.k_length = parse_f64("k-length", v)?,
-            "k-smooth" => self.k_smooth = parse_f64("k-smooth", v)?,
-            "k-energy" => self.k_energy = parse_f64("k-energy", v)?,
-            "line-pheromone" => self.line_pheromone = parse_bool("line-pheromone", v)?,
-            "candidate-limit" => {
-                self.candidate_limit = v.parse().map_err(|_| {
-                    invalid(
-                        "candidate-limit",
-                        format!("`{v}` is not a whole number from 0 to 8"),
-                    )
-                })?
-            }
-            "maaco-heuristic" => self.maaco_heuristic = parse_bool("maaco-heuristic", v)?,
-            "w-hmax" => self.w_hmax = parse_f64("w-hmax", v)?,
-            "w-hmin" => self.w_hmin = parse_f64("w-hmin", v)?,
-            "turn-cost-weight" => self.turn_cost_weight = parse_f64("turn-cost-weight", v)?,
-            "tie-break-turns" => self.tie_break_turns = parse_bool("tie-break-turns", v)?,
-            "genetic" => self.genetic = parse_bool("genetic", v)?,
-            "crossover-rate" => self.crossover_rate = parse_f64("crossover-rate", v)?,
-            "mutation-rate" => self.mutation_rate = parse_f64("mutation-rate", v)?,
-            "fitness-a" => self.fitness_a = parse_f64("fitness-a", v)?,
-            "fitness-b" => self.fitness_b = parse_f64("fitness-b", v)?,
-            "fitness-big-a" => self.fitness_big_a = parse_f64("fitness-big-a", v)?,
-            "fitness-big-b" => self.fitness_big_b = parse_f64("fitness-big-b", v)?,
-            other => {
-                return Err(invalid(
-                    "parameter",
-                    format!("`{other}` is not a colony variant option"),
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// Rejects values the rules cannot take, naming the option.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        non_negative("guidance-exponent", self.guidance_exponent)?;
-        positive("exclusion-radius", self.exclusion_radius_m)?;
-        unit("q0", self.q0)?;
-        positive("rho-kappa", self.rho_kappa)?;
-        non_negative("tau-floor", self.tau_floor)?;
-        non_negative("k-length", self.k_length)?;
-        non_negative("k-smooth", self.k_smooth)?;
-        non_negative("k-energy", self.k_energy)?;
+    /// Rejects combinations the rules cannot take, naming the option (each option's own range
+    /// is checked by the colony's parameter table).
+    pub fn validate(&self) -> Result<(), ParamError> {
         if self.path_index && self.k_length + self.k_smooth + self.k_energy <= 0.0 {
             return Err(invalid(
                 "k-length",
                 "path-index needs at least one positive weight".into(),
             ));
         }
-        if self.candidate_limit > 8 {
-            return Err(invalid(
-                "candidate-limit",
-                format!(
-                    "{} is more than the 8 moves of a cell (0 keeps them all)",
-                    self.candidate_limit
-                ),
-            ));
-        }
-        unit("w-hmax", self.w_hmax)?;
-        unit("w-hmin", self.w_hmin)?;
         if self.w_hmin > self.w_hmax {
             return Err(invalid(
                 "w-hmin",
                 format!("{} is above w-hmax = {}", self.w_hmin, self.w_hmax),
             ));
         }
-        non_negative("turn-cost-weight", self.turn_cost_weight)?;
-        unit("crossover-rate", self.crossover_rate)?;
-        unit("mutation-rate", self.mutation_rate)?;
-        positive("fitness-a", self.fitness_a)?;
-        positive("fitness-b", self.fitness_b)?;
-        non_negative("fitness-big-a", self.fitness_big_a)?;
-        non_negative("fitness-big-b", self.fitness_big_b)?;
         Ok(())
     }
 
@@ -387,59 +249,8 @@ impl VariantConfig {
     }
 }
 
-fn invalid(name: &'static str, reason: String) -> PlanError {
-    PlanError::InvalidParameter { name, reason }
-}
-
-fn parse_f64(name: &'static str, v: &str) -> Result<f64, PlanError> {
-    let x: f64 = v
-        .parse()
-        .map_err(|_| invalid(name, format!("`{v}` is not a number")))?;
-    if !x.is_finite() {
-        return Err(invalid(name, format!("`{v}` is not a finite number")));
-    }
-    Ok(x)
-}
-
-fn parse_bool(name: &'static str, v: &str) -> Result<bool, PlanError> {
-    match v {
-        "true" | "on" | "yes" | "1" => Ok(true),
-        "false" | "off" | "no" | "0" => Ok(false),
-        _ => Err(invalid(
-            name,
-            format!("`{v}` is not a boolean (true/false)"),
-        )),
-    }
-}
-
-fn non_negative(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            name,
-            format!("{x} is not a finite non-negative number"),
-        ))
-    }
-}
-
-fn positive(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            name,
-            format!("{x} is not a finite positive number"),
-        ))
-    }
-}
-
-fn unit(name: &'static str, x: f64) -> Result<(), PlanError> {
-    if x.is_finite() && (0.0..=1.0).contains(&x) {
-        Ok(())
-    } else {
-        Err(invalid(name, format!("{x} is not in [0, 1]")))
-    }
+fn invalid(name: &'static str, reason: String) -> ParamError {
+    ParamError { name, reason }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1041,7 +852,7 @@ mod tests {
             .collect();
         let base = crate::config::AcoConfig::preset(preset).unwrap();
         match base.with_overrides(&o) {
-            Err(PlanError::InvalidParameter { name, .. }) => name,
+            Err(ParamError { name, .. }) => name,
             other => panic!("{overrides:?} must be rejected, got {other:?}"),
         }
     }
@@ -1098,13 +909,13 @@ mod tests {
         r.objective.energy = Some(crate::test_support::energy());
         r.validate().unwrap();
         r.variant.path_index = true;
-        let Err(PlanError::InvalidParameter { name, .. }) = r.validate() else {
+        let Err(ParamError { name, .. }) = r.validate() else {
             panic!("path-index with objective-ranking accepted");
         };
         assert_eq!(name, "path-index");
         // An unknown key lists the variants' options too.
         let mut c = crate::config::AcoConfig::aco();
-        let Err(PlanError::InvalidParameter { name, reason }) = c.set("candidates", "3") else {
+        let Err(ParamError { name, reason }) = c.set("candidates", "3") else {
             panic!("unknown key accepted");
         };
         assert_eq!(name, "parameter");
@@ -1126,16 +937,15 @@ mod tests {
             "w-hmin" => "0.3",
             _ => "0.45",
         };
-        for name in VariantConfig::PARAMETER_NAMES {
+        let names = crate::config::AcoConfig::parameter_names();
+        let first_variant = names.iter().position(|n| *n == "heuristic-decay").unwrap();
+        assert_eq!(names.len() - first_variant, 29);
+        for name in &names[first_variant..] {
             let mut c = crate::config::AcoConfig::aco();
             let before = c.clone();
             c.set(name, value(name)).unwrap();
             assert_ne!(c, before, "setting {name} changed nothing");
             c.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
         }
-        assert_eq!(
-            crate::config::AcoConfig::all_parameter_names().len(),
-            crate::config::AcoConfig::PARAMETER_NAMES.len() + VariantConfig::PARAMETER_NAMES.len()
-        );
     }
 }

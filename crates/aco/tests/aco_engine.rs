@@ -6,6 +6,7 @@
 
 mod common;
 
+use antnav_plan::{ParamError, RequestError, Stopped};
 use std::path::PathBuf;
 
 use antnav_aco::{AcoConfig, AcoPlanner, PRESET_NAMES};
@@ -197,7 +198,7 @@ fn an_unreachable_goal_is_no_path_before_any_ant_is_released() {
             &mut counting,
         )
         .unwrap_err();
-    assert!(matches!(err, PlanError::NoPath { .. }), "{err}");
+    assert!(matches!(err, PlanError::NoPath(_)), "{err}");
     assert_eq!(counting.0, 0);
     // Only a corner-cutting diagonal joins these two cells.
     #[rustfmt::skip]
@@ -210,7 +211,7 @@ fn an_unreachable_goal_is_no_path_before_any_ant_is_released() {
     let planner = AcoPlanner::preset("aco", &[]).unwrap();
     assert!(matches!(
         planner.plan(&req, 0, &mut NoopObserver),
-        Err(PlanError::NoPath { .. })
+        Err(PlanError::NoPath(_))
     ));
     let o = planner
         .plan(
@@ -232,10 +233,10 @@ fn ants_stopped_by_the_step_cap_fail_and_are_counted() {
         .unwrap_err();
     assert_eq!(
         err,
-        PlanError::NoAntSucceeded {
+        PlanError::Stopped(Stopped::NoAntSucceeded {
             iterations: 12,
             ants_failed: 16 * 12
-        }
+        })
     );
     // A tighter cap than the dead ends of the traps need lets some ants through and fails
     // others.
@@ -266,7 +267,7 @@ fn invalid_configurations_are_rejected_before_planning() {
     c.ants = 0;
     assert!(matches!(
         AcoPlanner::new("ieaco", c.clone()),
-        Err(PlanError::InvalidParameter { name: "ants", .. })
+        Err(PlanError::Parameter(ParamError { name: "ants", .. }))
     ));
     for (key, value) in [
         ("ants", "0"),
@@ -291,7 +292,8 @@ fn invalid_configurations_are_rejected_before_planning() {
         assert!(
             matches!(
                 err,
-                PlanError::StartOutOfBounds { .. } | PlanError::GoalOutOfBounds { .. }
+                PlanError::Request(RequestError::StartOutOfBounds { .. })
+                    | PlanError::Request(RequestError::GoalOutOfBounds { .. })
             ),
             "{err}"
         );
@@ -478,7 +480,9 @@ fn stall_iterations_end_the_run_after_s_iterations_without_improvement() {
         ],
     );
     match planner.plan(&request, 1, &mut NoopObserver) {
-        Err(PlanError::NoAntSucceeded { iterations, .. }) => assert_eq!(iterations, 9),
+        Err(PlanError::Stopped(Stopped::NoAntSucceeded { iterations, .. })) => {
+            assert_eq!(iterations, 9)
+        }
         other => panic!("{other:?}"),
     }
 }

@@ -32,8 +32,9 @@ struct Cli {
 enum Command {
     /// Plan on a map with one or more planners, once or over seeded runs.
     Plan(plan::PlanArgs),
-    /// List the planner names `--planner` accepts, each with a one-line description.
-    Planners,
+    /// List the planner names `--planner` accepts, each with a one-line description; with a
+    /// name, that planner's parameters (`--set` keys) with their values, types and doc lines.
+    Planners(PlannersArgs),
     /// Check a planner against every scenario of a MovingAI `.scen` file.
     Movingai(movingai::MovingAiArgs),
     /// Drive the simulated robot with a constant command or a script: end pose, contacts and
@@ -45,6 +46,42 @@ enum Command {
     /// Run a scenario suite in parallel and write results.json, results.csv, report.md and
     /// SVG plots (or merge shard outputs with --merge).
     Suite(suite::SuiteArgs),
+}
+
+/// Flags of `antnav planners`.
+#[derive(Debug, clap::Args)]
+struct PlannersArgs {
+    /// A planner whose parameters to list.
+    name: Option<String>,
+}
+
+/// `antnav planners [NAME]`.
+fn planners(args: &PlannersArgs) -> anyhow::Result<ExitCode> {
+    let Some(name) = &args.name else {
+        for row in antnav_planners::PLANNERS {
+            println!("{:<16} {}", row.name, row.description);
+        }
+        return Ok(ExitCode::SUCCESS);
+    };
+    let row = antnav_planners::planner(name)?;
+    println!("{}: {}", row.name, row.description);
+    println!(
+        "seeded: {}; ranks by the objective R (needs the robot's energy constants): {}",
+        if row.seeded { "yes" } else { "no" },
+        if row.needs_objective { "yes" } else { "no" }
+    );
+    let params = row.parameters();
+    if params.is_empty() {
+        println!("no parameters");
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("parameters (--set KEY=VALUE; the values are this planner's defaults):");
+    let w = params.iter().map(|p| p.name.len()).max().unwrap_or(0);
+    let v = params.iter().map(|p| p.value.len()).max().unwrap_or(0);
+    for p in &params {
+        println!("  {:w$}  {:v$}  {} ({})", p.name, p.value, p.doc, p.kind);
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn main() -> ExitCode {
@@ -61,13 +98,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Plan(args) => plan::run(args),
-        Command::Planners => {
-            for name in antnav_planners::planner_names() {
-                let about = antnav_planners::describe(name).unwrap_or("");
-                println!("{name:<16} {about}");
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Planners(args) => planners(args),
         Command::Drive(args) => drive::run(args),
         Command::Movingai(args) => movingai::run(args),
         Command::Run(args) => run::run(args),

@@ -48,7 +48,7 @@ pub fn split(planners: &[String], set: &[String]) -> Result<Split> {
                     bail!("--set {item}: no planner `{t}` in --planner {list}");
                 };
                 if !has(i) {
-                    bail!("--set {item}: {}", missing_key(t, k, keys[i]));
+                    bail!("--set {item}: {}", missing_key(t, k, &keys[i]));
                 }
                 out.per_planner[i].push((k.to_string(), v.to_string()));
             }

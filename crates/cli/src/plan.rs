@@ -14,6 +14,7 @@
 //! the left and row from the bottom (`x = floor((X − origin_x) / resolution)`); Eq. 1 cell numbers
 //! count from 1 at the top-left, row by row; MovingAI `(x, y)` count rows from the top.
 
+use antnav_planners::RequestError;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -276,18 +277,16 @@ pub fn overrides_for_one(planner: &str, set: &[String]) -> Result<Vec<(String, S
 
 /// Exit code for a planning error: 1 when no path could be found, 2 for bad input.
 pub fn exit_code_for(e: &PlanError) -> ExitCode {
-    match e {
-        PlanError::NoPath { .. }
-        | PlanError::BudgetExhausted { .. }
-        | PlanError::NoAntSucceeded { .. }
-        | PlanError::Cancelled => ExitCode::from(1),
-        _ => ExitCode::from(2),
+    if e.is_bad_input() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
     }
 }
 
-/// Whether runs of `planner` depend on the seed: the exact searches (no parameters) do not.
+/// Whether runs of `planner` depend on the seed (the registry's row says).
 fn seeded(planner: &str) -> bool {
-    registry::parameter_names(planner).is_ok_and(|k| !k.is_empty())
+    registry::planner(planner).is_ok_and(|row| row.seeded)
 }
 
 /// The inflation used and why.
@@ -311,8 +310,12 @@ fn blame_inflation(
     let r = format!("{:.3} m ({})", inflation.radius_m, inflation.why);
     let advice = "move it, or give a smaller --inflate-m (below the robot's radius the path may touch obstacles)";
     match error {
-        PlanError::StartOccupied { .. } | PlanError::GoalOccupied { .. } => {
-            let e = if matches!(error, PlanError::StartOccupied { .. }) {
+        PlanError::Request(RequestError::StartOccupied { .. })
+        | PlanError::Request(RequestError::GoalOccupied { .. }) => {
+            let e = if matches!(
+                error,
+                PlanError::Request(RequestError::StartOccupied { .. })
+            ) {
                 endpoints[0]
             } else {
                 endpoints[1]
@@ -325,7 +328,7 @@ fn blame_inflation(
                 )
             })
         }
-        PlanError::NoPath { .. } => {
+        PlanError::NoPath(_) => {
             let raw =
                 PlanRequest::new(map, endpoints[0].cell, endpoints[1].cell).with_diagonal(diagonal);
             validate_request(&raw).is_ok().then(|| {
@@ -535,7 +538,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                     observer.on_paths(&points, &points, &pose(a), &pose(b));
                 }
             }
-            if let Err(e @ PlanError::InvalidParameter { .. }) = &result {
+            if let Err(e @ PlanError::Parameter(_)) = &result {
                 progress.finish_and_clear();
                 bail!("--planner {}: {e}", planner.name());
             }

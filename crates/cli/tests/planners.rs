@@ -33,6 +33,44 @@ fn planners_lists_every_name_with_its_description() {
 }
 
 #[test]
+fn planners_name_lists_the_parameter_table_with_the_presets_values() {
+    let o = antnav(&["planners", "ieaco-nav"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    let row = registry::planner("ieaco-nav").unwrap();
+    let params = row.parameters();
+    // One line per parameter, with the preset's own value (16-move windows, coarse on).
+    for p in &params {
+        let line = out
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(p.name))
+            .unwrap_or_else(|| panic!("no line for {}: {out}", p.name));
+        assert_eq!(
+            line.split_whitespace().nth(1),
+            Some(p.value.as_str()),
+            "{line}"
+        );
+    }
+    let value = |name: &str| {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .and_then(|l| l.split_whitespace().nth(1))
+    };
+    assert_eq!(value("local-search-window"), Some("16"), "{out}");
+    assert_eq!(value("coarse"), Some("auto"), "{out}");
+    assert_eq!(value("turn-smoothing"), Some("true"), "{out}");
+    let o = antnav(&["planners", "astar"]);
+    assert!(text(&o.stdout).contains("no parameters"));
+    let o = antnav(&["planners", "a-star"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("unknown planner `a-star`"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
 fn plan_runs_the_new_planners_and_checks_their_parameters() {
     let map = repo("worlds/sim1_traps_20x20.txt");
     let o = antnav(&[

@@ -29,12 +29,14 @@
 //! first population on, so a run always returns one.
 
 use antnav_grid::GridCoord;
+use antnav_plan::{ParamError, Stopped};
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::{Progress, key_of, length_cells, random_walk, remove_loops, step_is_legal, stream_rng};
 use antnav_grid::path::traced_cells;
+use antnav_params::{Param, Range, Table};
 use antnav_plan::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner, validate_request};
 
 /// The GA's parameters, each settable by name ([`GaConfig::set`]).
@@ -73,38 +75,63 @@ impl Default for GaConfig {
 }
 
 impl GaConfig {
-    /// Every parameter name [`GaConfig::set`] accepts.
-    pub const PARAMETER_NAMES: &'static [&'static str] = &[
-        "population",
-        "iterations",
-        "crossover-rate",
-        "mutation-rate",
-        "elite",
-        "tournament",
-        "mutation-margin",
-    ];
+    /// Every parameter, declared once: name, field, range and doc.
+    pub const PARAMETERS: Table<GaConfig> = Table {
+        owner: "GA",
+        params: &[
+            Param::count(
+                "population",
+                2,
+                |c| &mut c.population,
+                "individuals per generation (the ACO runs' M)",
+            ),
+            Param::count(
+                "iterations",
+                1,
+                |c| &mut c.iterations,
+                "generations, the initial one included (the ACO runs' K)",
+            ),
+            Param::real(
+                "crossover-rate",
+                Range::Unit,
+                |c| &mut c.crossover_rate,
+                "probability of crossover per child (Table 10's Pc; guessed for the GA)",
+            ),
+            Param::real(
+                "mutation-rate",
+                Range::Unit,
+                |c| &mut c.mutation_rate,
+                "probability of mutation per child (Table 10's Pm; guessed)",
+            ),
+            Param::count(
+                "elite",
+                0,
+                |c| &mut c.elite,
+                "individuals copied unchanged into the next generation (guessed)",
+            ),
+            Param::count(
+                "tournament",
+                1,
+                |c| &mut c.tournament,
+                "tournament size of the parent selection (guessed)",
+            ),
+            Param::count(
+                "mutation-margin",
+                0,
+                |c| &mut c.mutation_margin,
+                "cells by which the mutation's bounding box grows (guessed)",
+            ),
+        ],
+    };
 
     /// Sets the parameter `key` from text; an unknown key lists the known ones.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), PlanError> {
-        use super::{parse_count, parse_f64};
-        match key {
-            "population" => self.population = parse_count("population", value)?,
-            "iterations" => self.iterations = parse_count("iterations", value)?,
-            "crossover-rate" => self.crossover_rate = parse_f64("crossover-rate", value)?,
-            "mutation-rate" => self.mutation_rate = parse_f64("mutation-rate", value)?,
-            "elite" => self.elite = parse_count("elite", value)?,
-            "tournament" => self.tournament = parse_count("tournament", value)?,
-            "mutation-margin" => self.mutation_margin = parse_count("mutation-margin", value)?,
-            other => return Err(super::unknown_key("GA", other, Self::PARAMETER_NAMES)),
-        }
-        Ok(())
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+        Self::PARAMETERS.set(self, key, value)
     }
 
     /// This configuration with every `(key, value)` applied in order, then validated.
-    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, PlanError> {
-        for (k, v) in overrides {
-            self.set(k.trim(), v)?;
-        }
+    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, ParamError> {
+        Self::PARAMETERS.apply(&mut self, overrides)?;
         self.validate()?;
         Ok(self)
     }
@@ -112,22 +139,9 @@ impl GaConfig {
     /// Rejects values the algorithm cannot take, naming the parameter: a population below 2,
     /// no iterations, rates outside [0, 1], as many elites as individuals, a tournament of 0 or
     /// larger than the population.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         use super::invalid;
-        if self.population < 2 {
-            return Err(invalid("population", "at least 2 individuals".into()));
-        }
-        if self.iterations == 0 {
-            return Err(invalid("iterations", "at least 1 iteration".into()));
-        }
-        for (name, p) in [
-            ("crossover-rate", self.crossover_rate),
-            ("mutation-rate", self.mutation_rate),
-        ] {
-            if !(0.0..=1.0).contains(&p) {
-                return Err(invalid(name, format!("{p} is not a probability in [0, 1]")));
-            }
-        }
+        Self::PARAMETERS.check(self)?;
         if self.elite >= self.population {
             return Err(invalid(
                 "elite",
@@ -137,7 +151,7 @@ impl GaConfig {
                 ),
             ));
         }
-        if self.tournament == 0 || self.tournament > self.population {
+        if self.tournament > self.population {
             return Err(invalid(
                 "tournament",
                 format!(
@@ -240,7 +254,7 @@ fn run(
         .collect();
     for k in 1..=config.iterations {
         if request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         if k > 1 {
             population = breed(config, request, &population, penalty, key, k);
@@ -386,7 +400,7 @@ mod tests {
     #[test]
     fn parameters_are_set_and_checked_by_name() {
         let mut config = GaConfig::default();
-        for name in GaConfig::PARAMETER_NAMES {
+        for name in GaConfig::PARAMETERS.names() {
             let before = config.clone();
             config
                 .set(name, "0.5")
@@ -394,11 +408,11 @@ mod tests {
                 .unwrap();
             assert_ne!(config, before, "setting {name} changed nothing");
         }
-        let Err(PlanError::InvalidParameter { name, reason }) = config.set("ants", "3") else {
+        let Err(ParamError { name, reason }) = config.set("ants", "3") else {
             panic!("an unknown key must be rejected");
         };
         assert_eq!(name, "parameter");
-        for known in GaConfig::PARAMETER_NAMES {
+        for known in GaConfig::PARAMETERS.names() {
             assert!(reason.contains(known), "{reason}");
         }
         let bad = |k: &str, v: &str| {
@@ -415,10 +429,8 @@ mod tests {
             ("tournament", "0"),
             ("population", "x"),
         ] {
-            let PlanError::InvalidParameter { name, .. } = bad(k, v) else {
-                panic!("{k}={v}");
-            };
-            assert_eq!(name, k);
+            let ParamError { name, .. } = bad(k, v);
+            assert_eq!(name, k, "{k}={v}");
         }
     }
 }

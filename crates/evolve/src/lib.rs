@@ -26,6 +26,7 @@ pub use ga::{GaConfig, GaPlanner};
 pub use pso::{PsoConfig, PsoPlanner};
 
 use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid};
+use antnav_plan::{ParamError, Stopped};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
@@ -218,10 +219,11 @@ impl Progress {
     /// The outcome: the best feasible path found, with the statistics.
     pub(crate) fn finish(self) -> Result<PlanOutcome, PlanError> {
         let Some((path, _)) = self.best else {
-            return Err(PlanError::NoAntSucceeded {
+            return Err(Stopped::NoAntSucceeded {
                 iterations: self.iterations.len(),
                 ants_failed: self.infeasible,
-            });
+            }
+            .into());
         };
         Ok(PlanOutcome {
             length_m: path_length_m(&path, self.resolution_m),
@@ -239,34 +241,8 @@ impl Progress {
 }
 
 /// An invalid-parameter error.
-pub(crate) fn invalid(name: &'static str, reason: String) -> PlanError {
-    PlanError::InvalidParameter { name, reason }
-}
-
-/// A finite number named `name`.
-pub(crate) fn parse_f64(name: &'static str, v: &str) -> Result<f64, PlanError> {
-    match v.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(invalid(name, format!("`{v}` is not a finite number"))),
-    }
-}
-
-/// A whole number named `name`.
-pub(crate) fn parse_count(name: &'static str, v: &str) -> Result<usize, PlanError> {
-    v.trim()
-        .parse()
-        .map_err(|_| invalid(name, format!("`{v}` is not a non-negative whole number")))
-}
-
-/// The error of an unknown key of planner `planner`, listing the `known` ones.
-pub(crate) fn unknown_key(planner: &str, key: &str, known: &[&str]) -> PlanError {
-    PlanError::InvalidParameter {
-        name: "parameter",
-        reason: format!(
-            "unknown {planner} parameter `{key}` (known: {})",
-            known.join(", ")
-        ),
-    }
+pub(crate) fn invalid(name: &'static str, reason: String) -> ParamError {
+    ParamError { name, reason }
 }
 
 #[cfg(test)]

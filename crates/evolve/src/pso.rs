@@ -24,6 +24,7 @@
 //! feasible, so the fitness is its length in cells (no penalty term is needed) and every
 //! iteration's statistics cover the whole swarm.
 
+use antnav_plan::{ParamError, Stopped};
 use std::sync::Mutex;
 
 use antnav_grid::{GridCoord, reach};
@@ -32,6 +33,7 @@ use rayon::prelude::*;
 
 use super::{Progress, key_of, length_cells, remove_loops, stream_rng};
 use antnav_grid::path::{line_of_sight, traced_cells};
+use antnav_params::{Param, Range, Table};
 use antnav_plan::search::GridSearch;
 use antnav_plan::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner, validate_request};
 
@@ -70,67 +72,71 @@ impl Default for PsoConfig {
 }
 
 impl PsoConfig {
-    /// Every parameter name [`PsoConfig::set`] accepts.
-    pub const PARAMETER_NAMES: &'static [&'static str] = &[
-        "population",
-        "iterations",
-        "waypoints",
-        "inertia",
-        "c1",
-        "c2",
-        "max-speed",
-    ];
+    /// Every parameter, declared once: name, field, range and doc.
+    pub const PARAMETERS: Table<PsoConfig> = Table {
+        owner: "PSO",
+        params: &[
+            Param::count(
+                "population",
+                1,
+                |c| &mut c.population,
+                "particles (the ACO runs' M)",
+            ),
+            Param::count(
+                "iterations",
+                1,
+                |c| &mut c.iterations,
+                "iterations, the initial swarm included (the ACO runs' K)",
+            ),
+            Param::count(
+                "waypoints",
+                1,
+                |c| &mut c.waypoints,
+                "waypoints per particle (guessed)",
+            ),
+            Param::real(
+                "inertia",
+                Range::NonNegative,
+                |c| &mut c.inertia,
+                "inertia weight w (Clerc & Kennedy 2002: 0.7298; guessed)",
+            ),
+            Param::real(
+                "c1",
+                Range::NonNegative,
+                |c| &mut c.c1,
+                "cognitive coefficient (Clerc & Kennedy 2002: 1.49618; guessed)",
+            ),
+            Param::real(
+                "c2",
+                Range::NonNegative,
+                |c| &mut c.c2,
+                "social coefficient (Clerc & Kennedy 2002: 1.49618; guessed)",
+            ),
+            Param::real(
+                "max-speed",
+                Range::Positive,
+                |c| &mut c.max_speed,
+                "largest velocity per coordinate, as a fraction of the map's larger side (guessed)",
+            ),
+        ],
+    };
 
     /// Sets the parameter `key` from text; an unknown key lists the known ones.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), PlanError> {
-        use super::{parse_count, parse_f64};
-        match key {
-            "population" => self.population = parse_count("population", value)?,
-            "iterations" => self.iterations = parse_count("iterations", value)?,
-            "waypoints" => self.waypoints = parse_count("waypoints", value)?,
-            "inertia" => self.inertia = parse_f64("inertia", value)?,
-            "c1" => self.c1 = parse_f64("c1", value)?,
-            "c2" => self.c2 = parse_f64("c2", value)?,
-            "max-speed" => self.max_speed = parse_f64("max-speed", value)?,
-            other => return Err(super::unknown_key("PSO", other, Self::PARAMETER_NAMES)),
-        }
-        Ok(())
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+        Self::PARAMETERS.set(self, key, value)
     }
 
     /// This configuration with every `(key, value)` applied in order, then validated.
-    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, PlanError> {
-        for (k, v) in overrides {
-            self.set(k.trim(), v)?;
-        }
+    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, ParamError> {
+        Self::PARAMETERS.apply(&mut self, overrides)?;
         self.validate()?;
         Ok(self)
     }
 
     /// Rejects values the update cannot take, naming the parameter: no particle, iteration or
     /// waypoint, a negative inertia or coefficient, a maximum speed not above 0.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        use super::invalid;
-        for (name, n) in [
-            ("population", self.population),
-            ("iterations", self.iterations),
-            ("waypoints", self.waypoints),
-        ] {
-            if n == 0 {
-                return Err(invalid(name, "must be at least 1".into()));
-            }
-        }
-        for (name, x) in [("inertia", self.inertia), ("c1", self.c1), ("c2", self.c2)] {
-            if x < 0.0 {
-                return Err(invalid(name, format!("{x} is negative")));
-            }
-        }
-        if self.max_speed <= 0.0 {
-            return Err(invalid(
-                "max-speed",
-                format!("{} must be above 0", self.max_speed),
-            ));
-        }
-        Ok(())
+    pub fn validate(&self) -> Result<(), ParamError> {
+        Self::PARAMETERS.check(self)
     }
 }
 
@@ -260,7 +266,7 @@ fn run(
     let mut global: Option<(Vec<f64>, f64)> = None;
     for k in 1..=config.iterations {
         if request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         if k > 1 {
             let g_best = global.as_ref().map(|(x, _)| x.clone()).unwrap_or_default();
@@ -309,7 +315,7 @@ mod tests {
     #[test]
     fn parameters_are_set_and_checked_by_name() {
         let mut config = PsoConfig::default();
-        for name in PsoConfig::PARAMETER_NAMES {
+        for name in PsoConfig::PARAMETERS.names() {
             let before = config.clone();
             config
                 .set(name, "0.5")
@@ -317,11 +323,11 @@ mod tests {
                 .unwrap();
             assert_ne!(config, before, "setting {name} changed nothing");
         }
-        let Err(PlanError::InvalidParameter { name, reason }) = config.set("ants", "3") else {
+        let Err(ParamError { name, reason }) = config.set("ants", "3") else {
             panic!("an unknown key must be rejected");
         };
         assert_eq!(name, "parameter");
-        for known in PsoConfig::PARAMETER_NAMES {
+        for known in PsoConfig::PARAMETERS.names() {
             assert!(reason.contains(known), "{reason}");
         }
         for (k, v) in [
@@ -333,7 +339,7 @@ mod tests {
             ("c2", "nan"),
             ("max-speed", "0"),
         ] {
-            let Err(PlanError::InvalidParameter { name, .. }) =
+            let Err(ParamError { name, .. }) =
                 PsoConfig::default().with_overrides(&[(k.to_string(), v.to_string())])
             else {
                 panic!("{k}={v}");

@@ -17,7 +17,7 @@ use antnav_grid::path::{count_turns, path_length_m, total_heading_change_rad};
 use antnav_grid::{DistanceField, GridCoord, OccupancyGrid};
 use serde::Serialize;
 
-use antnav_plan::PlanError;
+use antnav_params::ParamError;
 
 /// Parameters of the safety index (Eq. 20–23).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -50,9 +50,9 @@ impl SafetyParams {
     }
 
     /// Checks that `R_s` is finite and non-negative and `ϖ` finite and positive.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         if !(self.safety_radius_m.is_finite() && self.safety_radius_m >= 0.0) {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "safety_radius_m",
                 reason: format!(
                     "{} is not a finite non-negative length",
@@ -61,7 +61,7 @@ impl SafetyParams {
             });
         }
         if !(self.varpi.is_finite() && self.varpi > 0.0) {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "varpi",
                 reason: format!("{} is not a finite positive number", self.varpi),
             });
@@ -92,7 +92,7 @@ pub fn safety_index(
     clearances_m: impl IntoIterator<Item = f64>,
     params: &SafetyParams,
     clamp_m: f64,
-) -> Result<Safety, PlanError> {
+) -> Result<Safety, ParamError> {
     params.validate()?;
     let (mut sum_m, mut dangerous) = (0.0, 0usize);
     for d in clearances_m {
@@ -130,7 +130,7 @@ pub struct RobotEnergyConstants {
 
 impl RobotEnergyConstants {
     /// Checks that every constant is finite and non-negative and both speeds positive.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         let non_negative = [
             ("voltage_v", self.voltage_v),
             ("translate_current_a", self.translate_current_a),
@@ -140,7 +140,7 @@ impl RobotEnergyConstants {
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(PlanError::InvalidParameter {
+                return Err(ParamError {
                     name,
                     reason: format!("{value} is not a finite non-negative number"),
                 });
@@ -151,7 +151,7 @@ impl RobotEnergyConstants {
             ("rotate_speed_rad_per_s", self.rotate_speed_rad_per_s),
         ] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(PlanError::InvalidParameter {
+                return Err(ParamError {
                     name,
                     reason: format!("{value} is not a finite positive speed"),
                 });
@@ -187,7 +187,7 @@ pub fn energy(
     heading_change_rad: f64,
     turns: usize,
     constants: &RobotEnergyConstants,
-) -> Result<EnergyBreakdown, PlanError> {
+) -> Result<EnergyBreakdown, ParamError> {
     constants.validate()?;
     let t_translate_s = length_m / constants.speed_m_per_s;
     let t_rotate_s = heading_change_rad / constants.rotate_speed_rad_per_s;
@@ -244,7 +244,7 @@ impl ObjectiveWeights {
     }
 
     /// Checks that every weight is finite and non-negative; the error names the weight.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         for (name, value) in [
             ("h_length", self.h_length),
             ("h_safety", self.h_safety),
@@ -252,7 +252,7 @@ impl ObjectiveWeights {
             ("h_time", self.h_time),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(PlanError::InvalidParameter {
+                return Err(ParamError {
                     name,
                     reason: format!("weight {value} is not a finite non-negative number"),
                 });
@@ -270,10 +270,10 @@ pub fn objective(
     safety: f64,
     energy_j: f64,
     time_s: f64,
-) -> Result<f64, PlanError> {
+) -> Result<f64, ParamError> {
     weights.validate()?;
     if !(time_s.is_finite() && time_s >= 0.0) {
-        return Err(PlanError::InvalidParameter {
+        return Err(ParamError {
             name: "time_term_s",
             reason: format!("{time_s} is not a finite non-negative time"),
         });
@@ -324,16 +324,13 @@ impl MetricsConfig {
     }
 
     /// The energy constants, validated; an error saying they were not given when absent.
-    pub fn energy_constants(&self) -> Result<&RobotEnergyConstants, PlanError> {
-        let k = self
-            .energy
-            .as_ref()
-            .ok_or_else(|| PlanError::InvalidParameter {
-                name: "energy",
-                reason: "no robot energy constants were given (Eq. 24-28 need the robot's; \
+    pub fn energy_constants(&self) -> Result<&RobotEnergyConstants, ParamError> {
+        let k = self.energy.as_ref().ok_or_else(|| ParamError {
+            name: "energy",
+            reason: "no robot energy constants were given (Eq. 24-28 need the robot's; \
                      antnav_scenario::calibrate measures them on the simulated robot)"
-                    .into(),
-            })?;
+                .into(),
+        })?;
         k.validate()?;
         Ok(k)
     }
@@ -369,9 +366,9 @@ impl PathMetrics {
         grid: &OccupancyGrid,
         distance: &DistanceField,
         config: &MetricsConfig,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, ParamError> {
         if distance.width() != grid.width() || distance.height() != grid.height() {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "distance",
                 reason: format!(
                     "the distance field is {}x{} but the map is {}x{}",
@@ -395,15 +392,15 @@ impl PathMetrics {
         grid: &OccupancyGrid,
         clearance_m: impl Fn(GridCoord) -> f64,
         config: &MetricsConfig,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, ParamError> {
         if path.is_empty() {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "path",
                 reason: "an empty path has no metrics".to_string(),
             });
         }
         if let Some(c) = path.iter().find(|c| !grid.contains_coord(**c)) {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "path",
                 reason: format!(
                     "point ({}, {}) is outside the {}x{} map",

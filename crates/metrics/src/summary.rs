@@ -245,10 +245,11 @@ mod tests {
             (Ok(outcome(30.0, 3, 20, None)), 0.1),
             (Ok(outcome(32.0, 2, 30, Some(40))), 0.3),
             (
-                Err(PlanError::NoAntSucceeded {
+                Err(antnav_plan::Stopped::NoAntSucceeded {
                     iterations: 100,
                     ants_failed: 5000,
-                }),
+                }
+                .into()),
                 0.2,
             ),
         ];

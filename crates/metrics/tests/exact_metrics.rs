@@ -1,5 +1,6 @@
 //! The paper's path metrics on hand-computed paths (Eq. 18–31).
 
+use antnav_params::ParamError;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
 
 use antnav_grid::path::{
@@ -10,7 +11,6 @@ use antnav_metrics::{
     MetricsConfig, ObjectiveWeights, PathMetrics, RobotEnergyConstants, SafetyParams, energy,
     objective, safety_index,
 };
-use antnav_plan::PlanError;
 
 fn c(x: usize, y: usize) -> GridCoord {
     GridCoord::new(x, y)
@@ -120,7 +120,7 @@ fn bad_safety_parameters_are_named() {
     ] {
         assert!(matches!(
             safety_index([1.0], &params, 1.0),
-            Err(PlanError::InvalidParameter { name: n, .. }) if n == name
+            Err(ParamError { name: n, .. }) if n == name
         ));
     }
 }
@@ -168,7 +168,7 @@ fn the_planner_crate_has_no_robot_constants_of_its_own() {
     // caller passes the robot's (calibrated on the simulated robot by antnav-scenario).
     let config = MetricsConfig::default();
     assert_eq!(config.energy, None);
-    let Err(PlanError::InvalidParameter { name, reason }) = config.energy_constants() else {
+    let Err(ParamError { name, reason }) = config.energy_constants() else {
         panic!("absent constants must be refused");
     };
     assert_eq!(name, "energy");
@@ -199,7 +199,7 @@ fn bad_energy_constants_are_named() {
         spoil(&mut k);
         assert!(matches!(
             energy(1.0, 0.0, 0, &k),
-            Err(PlanError::InvalidParameter { name: n, .. }) if n == name
+            Err(ParamError { name: n, .. }) if n == name
         ));
     }
 }
@@ -238,14 +238,14 @@ fn objective_by_hand_and_weight_validation() {
         }
         let err = objective(&bad, 1.0, 1.0, 1.0, 0.0).unwrap_err();
         assert!(
-            matches!(&err, PlanError::InvalidParameter { name: n, .. } if *n == name),
+            matches!(&err, ParamError { name: n, .. } if *n == name),
             "{err:?}"
         );
         assert!(err.to_string().contains(name));
     }
     assert!(matches!(
         objective(&w, 1.0, 1.0, 1.0, -2.0),
-        Err(PlanError::InvalidParameter {
+        Err(ParamError {
             name: "time_term_s",
             ..
         })
@@ -324,7 +324,7 @@ fn evaluate_reads_clearances_from_the_distance_transform() {
     let other = distance_transform(&OccupancyGrid::new(4, 3, 1.0).unwrap());
     assert!(matches!(
         PathMetrics::evaluate(&path, &g, &other, &config),
-        Err(PlanError::InvalidParameter {
+        Err(ParamError {
             name: "distance",
             ..
         })
@@ -356,10 +356,10 @@ fn evaluate_rejects_empty_and_outside_paths() {
     let (g, _, config) = bottom_row_case();
     assert!(matches!(
         PathMetrics::evaluate_with_clearance(&[], &g, |_| 1.0, &config),
-        Err(PlanError::InvalidParameter { name: "path", .. })
+        Err(ParamError { name: "path", .. })
     ));
     assert!(matches!(
         PathMetrics::evaluate_with_clearance(&[c(0, 0), c(5, 0)], &g, |_| 1.0, &config),
-        Err(PlanError::InvalidParameter { name: "path", .. })
+        Err(ParamError { name: "path", .. })
     ));
 }

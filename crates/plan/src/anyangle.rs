@@ -35,6 +35,7 @@
 //! Closed cells are not reopened. Neither algorithm is guaranteed to find the shortest
 //! any-angle path; the property tests check they are never longer than the A* path.
 
+use crate::{NoPath, Stopped};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -109,10 +110,10 @@ fn search(request: &PlanRequest<'_>, lazy: bool) -> Result<PlanOutcome, PlanErro
             break true;
         }
         if expanded.is_multiple_of(CANCEL_CHECK_INTERVAL) && request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         if request.budget.is_spent(expanded) {
-            return Err(PlanError::BudgetExhausted { expanded });
+            return Err(Stopped::BudgetExhausted { expanded }.into());
         }
         let p = parent[i];
         let cp = grid.coord(p);
@@ -138,7 +139,7 @@ fn search(request: &PlanRequest<'_>, lazy: bool) -> Result<PlanOutcome, PlanErro
     if !found {
         // validate_request proved the goal reachable, and every reachable cell is expanded
         // before the open list empties.
-        return Err(PlanError::NoPath { start, goal, rule });
+        return Err(NoPath { start, goal, rule }.into());
     }
     let mut path = vec![goal];
     let mut i = t;
@@ -320,13 +321,18 @@ mod tests {
                 0,
                 &mut NoopObserver,
             );
-            assert!(matches!(no_path, Err(PlanError::NoPath { .. })));
+            assert!(matches!(no_path, Err(PlanError::NoPath(_))));
             let occupied = planner.plan(
                 &PlanRequest::new(&g, c(1, 0), c(2, 0)),
                 0,
                 &mut NoopObserver,
             );
-            assert!(matches!(occupied, Err(PlanError::StartOccupied { .. })));
+            assert!(matches!(
+                occupied,
+                Err(PlanError::Request(
+                    crate::RequestError::StartOccupied { .. }
+                ))
+            ));
             let same = planner
                 .plan(
                     &PlanRequest::new(&g, c(0, 0), c(0, 0)),

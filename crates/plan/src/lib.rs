@@ -11,8 +11,9 @@
 mod request;
 
 pub use request::{
-    Budget, Convergence, IterationSnapshot, IterationStats, NoopObserver, PlanError, PlanObserver,
-    PlanOutcome, PlanRequest, PlanStats, Planner, check_endpoints, validate_request,
+    Budget, Convergence, IterationSnapshot, IterationStats, NoPath, NoopObserver, ParamError,
+    PlanError, PlanObserver, PlanOutcome, PlanRequest, PlanStats, Planner, RequestError, Stopped,
+    check_endpoints, validate_request,
 };
 
 pub mod anyangle;

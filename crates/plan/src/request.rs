@@ -3,6 +3,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use antnav_grid::{DiagonalRule, GridCoord, OccupancyGrid, reach};
+pub use antnav_params::ParamError;
 
 /// Limits on a planner's work.
 #[derive(Debug, Clone, Copy, Default)]
@@ -60,9 +61,44 @@ impl<'a> PlanRequest<'a> {
     }
 }
 
-/// Why a planner returned no path (Nav2's planner exceptions and OMPL's statuses show the split).
+/// Why a planner returned no path. Four kinds, kept apart as Nav2's planner exceptions and
+/// OMPL's statuses keep them: a request that does not fit the map ([`RequestError`]), an input
+/// the planner refuses ([`ParamError`]: a parameter, or a planner name), no path between start
+/// and goal ([`NoPath`]: proven), and a planner that stopped before it found one
+/// ([`Stopped`]: its budget, its colony, or the caller). The first two are bad input; the last
+/// two are answers.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
+    /// The request does not fit the map.
+    #[error(transparent)]
+    Request(#[from] RequestError),
+    /// The planner refuses an input: a parameter out of range, an unknown name.
+    #[error(transparent)]
+    Parameter(#[from] ParamError),
+    /// No path connects start and goal.
+    #[error(transparent)]
+    NoPath(#[from] NoPath),
+    /// The planner stopped without a path.
+    #[error(transparent)]
+    Stopped(#[from] Stopped),
+}
+
+impl PlanError {
+    /// Whether the error is bad input (the request or a parameter) rather than an answer (no
+    /// path, or a planner that stopped without one).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, PlanError::Request(_) | PlanError::Parameter(_))
+    }
+
+    /// Whether the caller cancelled.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, PlanError::Stopped(Stopped::Cancelled))
+    }
+}
+
+/// A request that does not fit its map (Nav2's `StartOutsideMapBounds`, `StartOccupied`, ...).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RequestError {
     /// The start is outside the grid.
     #[error("start ({}, {}) is outside the {width}x{height} map", .cell.x, .cell.y)]
     StartOutOfBounds {
@@ -95,17 +131,35 @@ pub enum PlanError {
         /// The goal.
         cell: GridCoord,
     },
-    /// No path connects start and goal under the diagonal rule.
-    #[error("no path exists from ({}, {}) to ({}, {}) ({rule})", .start.x, .start.y, .goal.x, .goal.y)]
-    NoPath {
-        /// The start.
-        start: GridCoord,
-        /// The goal.
-        goal: GridCoord,
-        /// The diagonal rule searched under.
-        rule: DiagonalRule,
-    },
-    /// The budget ran out before a path was found.
+}
+
+impl RequestError {
+    /// Whether the error is about the goal (else the start).
+    pub fn is_about_goal(&self) -> bool {
+        matches!(
+            self,
+            RequestError::GoalOutOfBounds { .. } | RequestError::GoalOccupied { .. }
+        )
+    }
+}
+
+/// No path connects start and goal under the diagonal rule (Nav2's
+/// `NoValidPathCouldBeFound`, proven by reachability or an exhausted search).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("no path exists from ({}, {}) to ({}, {}) ({rule})", .start.x, .start.y, .goal.x, .goal.y)]
+pub struct NoPath {
+    /// The start.
+    pub start: GridCoord,
+    /// The goal.
+    pub goal: GridCoord,
+    /// The diagonal rule searched under.
+    pub rule: DiagonalRule,
+}
+
+/// A planner that stopped before it found a path, which may exist.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Stopped {
+    /// The budget ran out before a path was found (Nav2's `PlannerTimedOut`).
     #[error("budget exhausted after {expanded} expansions")]
     BudgetExhausted {
         /// Nodes expanded.
@@ -119,17 +173,9 @@ pub enum PlanError {
         /// Ants that failed.
         ants_failed: u64,
     },
-    /// The caller cancelled.
+    /// The caller cancelled (Nav2's `PlannerCancelled`).
     #[error("cancelled")]
     Cancelled,
-    /// A parameter is invalid.
-    #[error("invalid parameter `{name}`: {reason}")]
-    InvalidParameter {
-        /// The parameter's name as the CLI and scenario files spell it.
-        name: &'static str,
-        /// What is wrong with it.
-        reason: String,
-    },
 }
 
 /// Statistics of one iteration of an iterative planner (an ACO colony).
@@ -251,26 +297,29 @@ pub fn check_endpoints(request: &PlanRequest<'_>) -> Result<(), PlanError> {
     let g = request.grid;
     let (width, height) = (g.width(), g.height());
     if !g.contains_coord(request.start) {
-        return Err(PlanError::StartOutOfBounds {
+        return Err(RequestError::StartOutOfBounds {
             cell: request.start,
             width,
             height,
-        });
+        }
+        .into());
     }
     if !g.contains_coord(request.goal) {
-        return Err(PlanError::GoalOutOfBounds {
+        return Err(RequestError::GoalOutOfBounds {
             cell: request.goal,
             width,
             height,
-        });
+        }
+        .into());
     }
     if !g.is_free(request.start) {
-        return Err(PlanError::StartOccupied {
+        return Err(RequestError::StartOccupied {
             cell: request.start,
-        });
+        }
+        .into());
     }
     if !g.is_free(request.goal) {
-        return Err(PlanError::GoalOccupied { cell: request.goal });
+        return Err(RequestError::GoalOccupied { cell: request.goal }.into());
     }
     Ok(())
 }
@@ -281,11 +330,12 @@ pub fn validate_request(request: &PlanRequest<'_>) -> Result<(), PlanError> {
     check_endpoints(request)?;
     let g = request.grid;
     if !reach::is_reachable(g, request.start, request.goal, request.diagonal) {
-        return Err(PlanError::NoPath {
+        return Err(NoPath {
             start: request.start,
             goal: request.goal,
             rule: request.diagonal,
-        });
+        }
+        .into());
     }
     Ok(())
 }
@@ -307,21 +357,24 @@ mod tests {
         };
         assert!(matches!(
             at((5, 0), (0, 0)),
-            Err(PlanError::StartOutOfBounds { .. })
+            Err(PlanError::Request(RequestError::StartOutOfBounds { .. }))
         ));
         assert!(matches!(
             at((0, 0), (0, 3)),
-            Err(PlanError::GoalOutOfBounds { .. })
+            Err(PlanError::Request(RequestError::GoalOutOfBounds { .. }))
         ));
         assert!(matches!(
             at((1, 0), (0, 0)),
-            Err(PlanError::StartOccupied { .. })
+            Err(PlanError::Request(RequestError::StartOccupied { .. }))
         ));
         assert!(matches!(
             at((0, 0), (1, 0)),
-            Err(PlanError::GoalOccupied { .. })
+            Err(PlanError::Request(RequestError::GoalOccupied { .. }))
         ));
-        assert!(matches!(at((0, 0), (2, 0)), Err(PlanError::NoPath { .. })));
+        assert!(matches!(at((0, 0), (2, 0)), Err(PlanError::NoPath(_))));
+        for (s, t, bad) in [((5, 0), (0, 0), true), ((0, 0), (2, 0), false)] {
+            assert_eq!(at(s, t).unwrap_err().is_bad_input(), bad);
+        }
         assert!(at((0, 0), (0, 0)).is_ok());
     }
 }

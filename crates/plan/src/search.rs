@@ -33,6 +33,7 @@
 //! first runs the reachability check and reports `NoPath` when the goal is unreachable, exactly
 //! as validating first would have.
 
+use crate::{NoPath, ParamError, Stopped};
 use std::f64::consts::SQRT_2;
 use std::sync::Mutex;
 
@@ -295,14 +296,15 @@ impl GridSearch {
         check_endpoints(request)?;
         let grid = request.grid;
         if grid.len() > u32::MAX as usize {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "grid",
                 reason: format!(
                     "{} cells exceed the exact searches' limit of {} cells",
                     grid.len(),
                     u32::MAX
                 ),
-            });
+            }
+            .into());
         }
         let result = match heuristic {
             Heuristic::Octile => self.search::<true>(request),
@@ -310,7 +312,10 @@ impl GridSearch {
         };
         match result {
             Ok(outcome) => Ok(outcome),
-            Err(e @ (PlanError::BudgetExhausted { .. } | PlanError::Cancelled)) => {
+            Err(
+                e @ (PlanError::Stopped(Stopped::BudgetExhausted { .. })
+                | PlanError::Stopped(Stopped::Cancelled)),
+            ) => {
                 if reach::is_reachable(grid, request.start, request.goal, request.diagonal) {
                     Err(e)
                 } else {
@@ -371,7 +376,7 @@ impl GridSearch {
         let mut pending = Some(heap_key(h0, 0.0, start_index as u32));
         let max_expansions = request.budget.max_expansions.unwrap_or(u64::MAX);
         if request.budget.is_cancelled() {
-            return Err(PlanError::Cancelled);
+            return Err(Stopped::Cancelled.into());
         }
         let mut expanded: u64 = 0;
 
@@ -389,11 +394,11 @@ impl GridSearch {
                 continue; // stale entry
             }
             if expanded >= max_expansions {
-                return Err(PlanError::BudgetExhausted { expanded });
+                return Err(Stopped::BudgetExhausted { expanded }.into());
             }
             expanded += 1;
             if expanded.is_multiple_of(CANCEL_CHECK_INTERVAL) && request.budget.is_cancelled() {
-                return Err(PlanError::Cancelled);
+                return Err(Stopped::Cancelled.into());
             }
             self.marks[current] = mark | CLOSED;
             if current == goal_index {
@@ -524,11 +529,12 @@ impl GridSearch {
 }
 
 fn no_path(request: &PlanRequest<'_>) -> PlanError {
-    PlanError::NoPath {
+    NoPath {
         start: request.start,
         goal: request.goal,
         rule: request.diagonal,
     }
+    .into()
 }
 
 /// A pool of reusable search buffers, so a planner shared between threads (`&self`) can still

@@ -1,5 +1,6 @@
 //! A* and Dijkstra: corner rules, optimality against brute force, tie-breaking, every error.
 
+use antnav_plan::{NoPath, RequestError, Stopped};
 use std::sync::atomic::AtomicBool;
 
 use antnav_grid::CellState::{self, Free as F, Occupied as O, Unknown as U};
@@ -181,11 +182,12 @@ fn a_diagonal_between_two_blocked_corners_needs_corner_cutting() {
     for planner in [&AStar::new() as &dyn Planner, &Dijkstra::new()] {
         assert_eq!(
             plan(planner, &g, c(0, 0), c(1, 1), DiagonalRule::NoCornerCutting),
-            Err(PlanError::NoPath {
+            Err(NoPath {
                 start: c(0, 0),
                 goal: c(1, 1),
                 rule: DiagonalRule::NoCornerCutting
-            })
+            }
+            .into())
         );
         let out = plan(planner, &g, c(0, 0), c(1, 1), DiagonalRule::CornerCutting).unwrap();
         assert_eq!(out.path, vec![c(0, 0), c(1, 1)]);
@@ -221,7 +223,7 @@ fn unknown_cells_are_not_traversable() {
     for rule in RULES {
         assert!(matches!(
             plan(&AStar::new(), &g, c(0, 0), c(2, 0), rule),
-            Err(PlanError::NoPath { .. })
+            Err(PlanError::NoPath(_))
         ));
     }
 }
@@ -374,33 +376,36 @@ fn every_error_is_reported() {
         let rule = DiagonalRule::NoCornerCutting;
         assert_eq!(
             plan(planner, &g, c(3, 0), c(0, 0), rule),
-            Err(PlanError::StartOutOfBounds {
+            Err(RequestError::StartOutOfBounds {
                 cell: c(3, 0),
                 width: 3,
                 height: 3
-            })
+            }
+            .into())
         );
         assert_eq!(
             plan(planner, &g, c(0, 0), c(0, 9), rule),
-            Err(PlanError::GoalOutOfBounds {
+            Err(RequestError::GoalOutOfBounds {
                 cell: c(0, 9),
                 width: 3,
                 height: 3
-            })
+            }
+            .into())
         );
         assert_eq!(
             plan(planner, &g, c(1, 2), c(0, 0), rule),
-            Err(PlanError::StartOccupied { cell: c(1, 2) })
+            Err(RequestError::StartOccupied { cell: c(1, 2) }.into())
         );
         assert_eq!(
             plan(planner, &g, c(0, 0), c(1, 1), rule),
-            Err(PlanError::GoalOccupied { cell: c(1, 1) })
+            Err(RequestError::GoalOccupied { cell: c(1, 1) }.into())
         );
-        let no_path = Err(PlanError::NoPath {
+        let no_path = Err(NoPath {
             start: c(0, 0),
             goal: c(2, 0),
             rule,
-        });
+        }
+        .into());
         assert_eq!(plan(planner, &walled, c(0, 0), c(2, 0), rule), no_path);
 
         // The budget: the path (0,2) -> (0,1) -> (1,0) ... needs several expansions.
@@ -413,11 +418,11 @@ fn every_error_is_reported() {
         };
         assert_eq!(
             planner.plan(&budget(2), 0, &mut NoopObserver),
-            Err(PlanError::BudgetExhausted { expanded: 2 })
+            Err(Stopped::BudgetExhausted { expanded: 2 }.into())
         );
         assert_eq!(
             planner.plan(&budget(0), 0, &mut NoopObserver),
-            Err(PlanError::BudgetExhausted { expanded: 0 })
+            Err(Stopped::BudgetExhausted { expanded: 0 }.into())
         );
         let full = planner
             .plan(&budget(u64::MAX), 0, &mut NoopObserver)
@@ -428,9 +433,10 @@ fn every_error_is_reported() {
         assert_eq!(exact, full);
         assert_eq!(
             planner.plan(&budget(full.stats.nodes_expanded - 1), 0, &mut NoopObserver),
-            Err(PlanError::BudgetExhausted {
+            Err(Stopped::BudgetExhausted {
                 expanded: full.stats.nodes_expanded - 1
-            })
+            }
+            .into())
         );
 
         // Cancellation, checked before the first expansion.
@@ -444,7 +450,7 @@ fn every_error_is_reported() {
         };
         assert_eq!(
             planner.plan(&cancelled, 0, &mut NoopObserver),
-            Err(PlanError::Cancelled)
+            Err(Stopped::Cancelled.into())
         );
         let go_on = AtomicBool::new(false);
         let running = PlanRequest {

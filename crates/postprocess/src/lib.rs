@@ -28,7 +28,7 @@ use antnav_grid::{DiagonalRule, DistanceField, GridCoord, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 
 use antnav_math::wrap_angle_rad;
-use antnav_plan::PlanError;
+use antnav_params::ParamError;
 
 /// What to do with a planner's grid path before the tracker follows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -65,12 +65,12 @@ impl std::fmt::Display for PostProcess {
 }
 
 impl std::str::FromStr for PostProcess {
-    type Err = PlanError;
+    type Err = ParamError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         PostProcess::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| PlanError::InvalidParameter {
+            .ok_or_else(|| ParamError {
                 name: "post_process",
                 reason: format!("unknown mode `{s}` (expected off, shortcut or smooth)"),
             })
@@ -123,10 +123,10 @@ impl SmoothParams {
     /// `(w_data + 2 w_smooth) y_i − w_smooth (y_{i−1} + y_{i+1}) = w_data x_i` with relaxation
     /// factor `w_data + 2 w_smooth`, which converges for factors strictly between 0 and 2; so
     /// both weights must be finite and non-negative with `0 < w_data + 2 w_smooth < 2`.
-    pub fn validate(&self) -> Result<(), PlanError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         for (name, value) in [("w_data", self.w_data), ("w_smooth", self.w_smooth)] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(PlanError::InvalidParameter {
+                return Err(ParamError {
                     name,
                     reason: format!("{value} is not a finite non-negative weight"),
                 });
@@ -134,7 +134,7 @@ impl SmoothParams {
         }
         let relaxation = self.w_data + 2.0 * self.w_smooth;
         if !(relaxation > 0.0 && relaxation < 2.0) {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "w_smooth",
                 reason: format!(
                     "w_data + 2 w_smooth = {relaxation} must lie strictly between 0 and 2 for \
@@ -143,13 +143,13 @@ impl SmoothParams {
             });
         }
         if !(self.tolerance_m.is_finite() && self.tolerance_m >= 0.0) {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "tolerance_m",
                 reason: format!("{} is not a finite non-negative length", self.tolerance_m),
             });
         }
         if self.max_iterations == 0 {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "max_iterations",
                 reason: "must be at least 1 (to skip smoothing use the shortcut mode)".into(),
             });
@@ -157,7 +157,7 @@ impl SmoothParams {
         if !(self.densify_step_cells.is_finite()
             && self.densify_step_cells >= MIN_DENSIFY_STEP_CELLS)
         {
-            return Err(PlanError::InvalidParameter {
+            return Err(ParamError {
                 name: "densify_step_cells",
                 reason: format!(
                     "{} is not a finite step of at least {MIN_DENSIFY_STEP_CELLS} cells",
@@ -230,16 +230,16 @@ pub fn post_process(
     rule: DiagonalRule,
     mode: PostProcess,
     params: &SmoothParams,
-) -> Result<Processed, PlanError> {
+) -> Result<Processed, ParamError> {
     params.validate()?;
     if path.is_empty() {
-        return Err(PlanError::InvalidParameter {
+        return Err(ParamError {
             name: "path",
             reason: "is empty".into(),
         });
     }
     if let Some(c) = path.iter().find(|c| !grid.contains_coord(**c)) {
-        return Err(PlanError::InvalidParameter {
+        return Err(ParamError {
             name: "path",
             reason: format!(
                 "cell ({}, {}) is outside the {}x{} grid",
@@ -253,7 +253,7 @@ pub fn post_process(
     if (clearance.width(), clearance.height()) != (grid.width(), grid.height())
         || clearance.resolution_m() != grid.resolution_m()
     {
-        return Err(PlanError::InvalidParameter {
+        return Err(ParamError {
             name: "clearance",
             reason: format!(
                 "distance field is {}x{} at {} m, the grid {}x{} at {} m",

@@ -5,6 +5,7 @@
 // Test code: a failed unwrap is a failed test, with its message.
 #![allow(clippy::unwrap_used)]
 
+use antnav_plan::ParamError;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
 
 use antnav_grid::CellState::{self, Free as F, Occupied as O};
@@ -14,7 +15,7 @@ use antnav_grid::{
     DiagonalRule, DistanceField, GridCoord, GridOrigin, MOVES, OccupancyGrid, distance_transform,
 };
 use antnav_plan::{AStar, Planner};
-use antnav_plan::{NoopObserver, PlanError, PlanRequest};
+use antnav_plan::{NoopObserver, PlanRequest};
 use antnav_postprocess::{
     DEFAULT_TURN_THRESHOLD_RAD, PostProcess, SmoothParams, polyline_quality, post_process,
     segment_is_free, shortcut, smooth,
@@ -682,7 +683,7 @@ fn modes_have_their_names() {
     }
     assert!(matches!(
         "spline".parse::<PostProcess>(),
-        Err(PlanError::InvalidParameter {
+        Err(ParamError {
             name: "post_process",
             ..
         })
@@ -696,7 +697,7 @@ fn smooth_params_name_the_bad_parameter() {
         let mut p = SmoothParams::default();
         f(&mut p);
         match p.validate() {
-            Err(PlanError::InvalidParameter { name, .. }) => name,
+            Err(ParamError { name, .. }) => name,
             other => panic!("expected an invalid parameter, got {other:?}"),
         }
     };
@@ -726,8 +727,8 @@ fn post_process_rejects_bad_input() {
     let g = OccupancyGrid::new(4, 4, 1.0).unwrap();
     let field: DistanceField = distance_transform(&g);
     let params = SmoothParams::default();
-    let name = |r: Result<_, PlanError>| match r {
-        Err(PlanError::InvalidParameter { name, .. }) => name,
+    let name = |r: Result<_, ParamError>| match r {
+        Err(ParamError { name, .. }) => name,
         other => panic!("expected an invalid parameter, got {other:?}"),
     };
     assert_eq!(

@@ -46,6 +46,9 @@ pub enum ScenarioError {
     /// A planner, its parameters or the post-processing refused the request.
     #[error(transparent)]
     Plan(#[from] antnav_planners::PlanError),
+    /// A parameter of the metrics, the smoother or a table is out of range.
+    #[error(transparent)]
+    Parameter(#[from] antnav_planners::ParamError),
     /// The tracker refused its parameters.
     #[error(transparent)]
     Track(#[from] antnav_track::TrackError),

@@ -13,7 +13,7 @@ use antnav_grid::distance::distance_transform;
 use antnav_grid::{CellState, DiagonalRule, DistanceField, GridCoord, OccupancyGrid, inflate};
 use antnav_metrics::{self as metrics, MetricsConfig, ObjectiveWeights, SafetyParams};
 use antnav_planners as registry;
-use antnav_planners::{IterationSnapshot, PlanError, PlanObserver, PlanRequest};
+use antnav_planners::{IterationSnapshot, PlanObserver, PlanRequest};
 use antnav_postprocess::{self as postprocess, PostProcess, Processed, SmoothParams};
 use antnav_robot::DiffDriveModel;
 use antnav_sim::{DriveCommand, Sim, SimConfig, SimStep};
@@ -509,16 +509,6 @@ fn polyline_safety(
     Ok(metrics::safety_index(clearances, params, clamp_m)?.safety)
 }
 
-/// Whether a planner error means "no path" (a result) rather than bad input (an error).
-fn is_no_path(e: &PlanError) -> bool {
-    matches!(
-        e,
-        PlanError::NoPath { .. }
-            | PlanError::NoAntSucceeded { .. }
-            | PlanError::BudgetExhausted { .. }
-    )
-}
-
 /// Runs `spec` once. Bad input is an error; a run that does not reach the goal is a result.
 pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, ScenarioError> {
     let mut stages = StageTimes::default();
@@ -638,9 +628,10 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
     );
     let outcome = match planned {
         Ok(o) => o,
-        Err(e) if is_no_path(&e) || matches!(e, PlanError::Cancelled) => {
+        // No path, or a planner that stopped without one, is a result; bad input an error.
+        Err(e) if !e.is_bad_input() => {
             let result = RunResult {
-                outcome: if matches!(e, PlanError::Cancelled) {
+                outcome: if e.is_cancelled() {
                     Outcome::Cancelled
                 } else {
                     Outcome::NoPath
@@ -674,7 +665,7 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
             observer.on_result(&result);
             return Ok(RunOutput {
                 result,
-                detail: if matches!(e, PlanError::Cancelled) {
+                detail: if e.is_cancelled() {
                     "interrupted while planning".to_string()
                 } else {
                     format!("no path: {e}")

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use antnav_params::{Param, ParamError, Range, Table};
+
 use crate::TrackError;
 
 /// Parameters of the regulated pure pursuit tracker and its goal checker.
@@ -116,78 +118,18 @@ impl Default for TrackerParams {
     }
 }
 
-/// Every parameter name [`TrackerParams::set`] accepts, in declaration order.
-const NAMES: [&str; 26] = [
-    "desired_linear_vel",
-    "lookahead_dist",
-    "min_lookahead_dist",
-    "max_lookahead_dist",
-    "lookahead_time",
-    "use_velocity_scaled_lookahead_dist",
-    "rotate_to_heading_angular_vel",
-    "use_rotate_to_heading",
-    "rotate_to_heading_min_angle",
-    "max_angular_accel",
-    "use_regulated_linear_velocity_scaling",
-    "regulated_linear_scaling_min_radius",
-    "regulated_linear_scaling_min_speed",
-    "approach_velocity_scaling_dist",
-    "min_approach_linear_velocity",
-    "use_collision_detection",
-    "max_allowed_time_to_collision_up_to_carrot",
-    "shorten_lookahead_on_collision",
-    "max_robot_pose_search_dist",
-    "interpolate_curvature_after_goal",
-    "collision_check_resolution",
-    "circumscribed_radius",
-    "xy_goal_tolerance",
-    "yaw_goal_tolerance",
-    "stateful_goal_checker",
-    "controller_frequency",
-];
-
-fn invalid(name: &str, reason: impl Into<String>) -> TrackError {
-    TrackError::InvalidParameter {
-        name: name.to_string(),
-        reason: reason.into(),
-    }
-}
-
-fn parse_number(name: &str, value: &str) -> Result<f64, TrackError> {
-    value
-        .trim()
-        .parse::<f64>()
-        .map_err(|_| invalid(name, format!("`{value}` is not a number")))
-}
-
-fn parse_flag(name: &str, value: &str) -> Result<bool, TrackError> {
-    match value.trim() {
-        "true" => Ok(true),
-        "false" => Ok(false),
-        _ => Err(invalid(name, format!("`{value}` is not `true` or `false`"))),
-    }
+fn invalid(name: &'static str, reason: impl Into<String>) -> TrackError {
+    ParamError::new(name, reason).into()
 }
 
 /// Rejects NaN, infinities and values at or below zero.
-fn positive(name: &str, value: f64) -> Result<(), TrackError> {
+fn positive(name: &'static str, value: f64) -> Result<(), TrackError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
         Err(invalid(
             name,
             format!("{value} is not a finite positive number"),
-        ))
-    }
-}
-
-/// Rejects NaN, infinities and negative values.
-fn non_negative(name: &str, value: f64) -> Result<(), TrackError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            name,
-            format!("{value} is not a finite non-negative number"),
         ))
     }
 }
@@ -209,62 +151,173 @@ impl TrackerParams {
         params
     }
 
-    /// Every name [`TrackerParams::set`] accepts (Nav2's names, plus `collision_check_resolution`,
-    /// `circumscribed_radius` and `shorten_lookahead_on_collision`).
-    pub fn names() -> &'static [&'static str] {
-        &NAMES
+    /// Every parameter under Nav2's name (plus `collision_check_resolution`,
+    /// `circumscribed_radius` and `shorten_lookahead_on_collision`, which are ours), declared
+    /// once: field, range and doc.
+    pub const PARAMETERS: Table<TrackerParams> = Table {
+        owner: "tracker",
+        params: &[
+            Param::real(
+                "desired_linear_vel",
+                Range::Positive,
+                |p| &mut p.desired_linear_vel,
+                "cruise speed, m/s (Nav2: 0.5), clamped to the robot's top speed",
+            ),
+            Param::real(
+                "lookahead_dist",
+                Range::Positive,
+                |p| &mut p.lookahead_dist,
+                "fixed lookahead distance, m, when velocity scaling is off (Nav2: 0.6)",
+            ),
+            Param::real(
+                "min_lookahead_dist",
+                Range::Positive,
+                |p| &mut p.min_lookahead_dist,
+                "lower bound of the velocity-scaled lookahead, m (Nav2: 0.3)",
+            ),
+            Param::real(
+                "max_lookahead_dist",
+                Range::Positive,
+                |p| &mut p.max_lookahead_dist,
+                "upper bound of the velocity-scaled lookahead, m (Nav2: 0.9)",
+            ),
+            Param::real(
+                "lookahead_time",
+                Range::Positive,
+                |p| &mut p.lookahead_time,
+                "time the velocity-scaled lookahead projects the speed, s (Nav2: 1.5)",
+            ),
+            Param::flag(
+                "use_velocity_scaled_lookahead_dist",
+                |p| &mut p.use_velocity_scaled_lookahead_dist,
+                "lookahead = clamp(|v| lookahead_time, min, max) (Nav2: false)",
+            ),
+            Param::real(
+                "rotate_to_heading_angular_vel",
+                Range::Positive,
+                |p| &mut p.rotate_to_heading_angular_vel,
+                "in-place rotation speed, rad/s (Nav2: 1.8), clamped to the robot's",
+            ),
+            Param::flag(
+                "use_rotate_to_heading",
+                |p| &mut p.use_rotate_to_heading,
+                "rotate in place towards a carrot far off the heading (Nav2: true)",
+            ),
+            Param::real(
+                "rotate_to_heading_min_angle",
+                Range::PositiveUpTo(std::f64::consts::PI),
+                |p| &mut p.rotate_to_heading_min_angle,
+                "angle to the carrot above which the robot rotates in place, rad (Nav2: 0.785)",
+            ),
+            Param::real(
+                "max_angular_accel",
+                Range::Positive,
+                |p| &mut p.max_angular_accel,
+                "angular acceleration of rotations, rad/s² (Nav2: 3.2)",
+            ),
+            Param::flag(
+                "use_regulated_linear_velocity_scaling",
+                |p| &mut p.use_regulated_linear_velocity_scaling,
+                "slow down on tight curvature (Nav2: true)",
+            ),
+            Param::real(
+                "regulated_linear_scaling_min_radius",
+                Range::Positive,
+                |p| &mut p.regulated_linear_scaling_min_radius,
+                "turning radius below which the speed scales by R/R_min, m (Nav2: 0.9)",
+            ),
+            Param::real(
+                "regulated_linear_scaling_min_speed",
+                Range::NonNegative,
+                |p| &mut p.regulated_linear_scaling_min_speed,
+                "floor of the curvature-regulated speed, m/s (Nav2: 0.25)",
+            ),
+            Param::real(
+                "approach_velocity_scaling_dist",
+                Range::Positive,
+                |p| &mut p.approach_velocity_scaling_dist,
+                "remaining length below which the approach slow-down starts, m (Nav2: 0.6)",
+            ),
+            Param::real(
+                "min_approach_linear_velocity",
+                Range::NonNegative,
+                |p| &mut p.min_approach_linear_velocity,
+                "floor of the approach slow-down, m/s (Nav2: 0.05)",
+            ),
+            Param::flag(
+                "use_collision_detection",
+                |p| &mut p.use_collision_detection,
+                "check the commanded arc for collisions (Nav2: true)",
+            ),
+            Param::real(
+                "max_allowed_time_to_collision_up_to_carrot",
+                Range::Positive,
+                |p| &mut p.max_allowed_time_to_collision_up_to_carrot,
+                "how far ahead in time the arc is checked, s (Nav2: 1.0)",
+            ),
+            Param::flag(
+                "shorten_lookahead_on_collision",
+                |p| &mut p.shorten_lookahead_on_collision,
+                "retry shorter lookaheads before stopping for a collision (ours; true)",
+            ),
+            Param::real(
+                "max_robot_pose_search_dist",
+                Range::Positive,
+                |p| &mut p.max_robot_pose_search_dist,
+                "arc length searched ahead for the closest path point, m (1.5)",
+            ),
+            Param::flag(
+                "interpolate_curvature_after_goal",
+                |p| &mut p.interpolate_curvature_after_goal,
+                "steer along the last segment extended past the end (Nav2: false)",
+            ),
+            Param::real(
+                "collision_check_resolution",
+                Range::Positive,
+                |p| &mut p.collision_check_resolution,
+                "largest footprint move between collision samples, m (ours; the grid's)",
+            ),
+            Param::real(
+                "circumscribed_radius",
+                Range::Positive,
+                |p| &mut p.circumscribed_radius,
+                "radius around the origin holding the footprint, m (ours; 0.1)",
+            ),
+            Param::real(
+                "xy_goal_tolerance",
+                Range::Positive,
+                |p| &mut p.xy_goal_tolerance,
+                "goal position tolerance, m (Nav2 simple goal checker: 0.25)",
+            ),
+            Param::real(
+                "yaw_goal_tolerance",
+                Range::Positive,
+                |p| &mut p.yaw_goal_tolerance,
+                "goal yaw tolerance, rad (Nav2 simple goal checker: 0.25)",
+            ),
+            Param::flag(
+                "stateful_goal_checker",
+                |p| &mut p.stateful_goal_checker,
+                "once within the xy tolerance, stay there for the goal check (Nav2: true)",
+            ),
+            Param::real(
+                "controller_frequency",
+                Range::Positive,
+                |p| &mut p.controller_frequency,
+                "control rate, Hz (Nav2: 20)",
+            ),
+        ],
+    };
+
+    /// Every name [`TrackerParams::set`] accepts, in declaration order.
+    pub fn names() -> Vec<&'static str> {
+        Self::PARAMETERS.names()
     }
 
     /// Sets one parameter by its Nav2 name from its text (`0.3`, `true`). The value is parsed,
     /// not range-checked: call [`TrackerParams::validate`] (as [`crate::Tracker::new`] does).
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), TrackError> {
-        let number = || parse_number(name, value);
-        let flag = || parse_flag(name, value);
-        match name {
-            "desired_linear_vel" => self.desired_linear_vel = number()?,
-            "lookahead_dist" => self.lookahead_dist = number()?,
-            "min_lookahead_dist" => self.min_lookahead_dist = number()?,
-            "max_lookahead_dist" => self.max_lookahead_dist = number()?,
-            "lookahead_time" => self.lookahead_time = number()?,
-            "use_velocity_scaled_lookahead_dist" => {
-                self.use_velocity_scaled_lookahead_dist = flag()?;
-            }
-            "rotate_to_heading_angular_vel" => self.rotate_to_heading_angular_vel = number()?,
-            "use_rotate_to_heading" => self.use_rotate_to_heading = flag()?,
-            "rotate_to_heading_min_angle" => self.rotate_to_heading_min_angle = number()?,
-            "max_angular_accel" => self.max_angular_accel = number()?,
-            "use_regulated_linear_velocity_scaling" => {
-                self.use_regulated_linear_velocity_scaling = flag()?;
-            }
-            "regulated_linear_scaling_min_radius" => {
-                self.regulated_linear_scaling_min_radius = number()?;
-            }
-            "regulated_linear_scaling_min_speed" => {
-                self.regulated_linear_scaling_min_speed = number()?;
-            }
-            "approach_velocity_scaling_dist" => self.approach_velocity_scaling_dist = number()?,
-            "min_approach_linear_velocity" => self.min_approach_linear_velocity = number()?,
-            "use_collision_detection" => self.use_collision_detection = flag()?,
-            "max_allowed_time_to_collision_up_to_carrot" => {
-                self.max_allowed_time_to_collision_up_to_carrot = number()?;
-            }
-            "shorten_lookahead_on_collision" => self.shorten_lookahead_on_collision = flag()?,
-            "max_robot_pose_search_dist" => self.max_robot_pose_search_dist = number()?,
-            "interpolate_curvature_after_goal" => self.interpolate_curvature_after_goal = flag()?,
-            "collision_check_resolution" => self.collision_check_resolution = number()?,
-            "circumscribed_radius" => self.circumscribed_radius = number()?,
-            "xy_goal_tolerance" => self.xy_goal_tolerance = number()?,
-            "yaw_goal_tolerance" => self.yaw_goal_tolerance = number()?,
-            "stateful_goal_checker" => self.stateful_goal_checker = flag()?,
-            "controller_frequency" => self.controller_frequency = number()?,
-            _ => {
-                return Err(TrackError::UnknownParameter {
-                    name: name.to_string(),
-                    known: NAMES.join(", "),
-                });
-            }
-        }
-        Ok(())
+        Ok(Self::PARAMETERS.set(self, name, value)?)
     }
 
     /// Checks every parameter; the error names the first one out of range.
@@ -273,10 +326,7 @@ impl TrackerParams {
     /// positive; the two floor speeds finite and non-negative; `min_lookahead_dist` at most
     /// `max_lookahead_dist`; `rotate_to_heading_min_angle` at most π.
     pub fn validate(&self) -> Result<(), TrackError> {
-        positive("desired_linear_vel", self.desired_linear_vel)?;
-        positive("lookahead_dist", self.lookahead_dist)?;
-        positive("min_lookahead_dist", self.min_lookahead_dist)?;
-        positive("max_lookahead_dist", self.max_lookahead_dist)?;
+        Self::PARAMETERS.check(self)?;
         if self.min_lookahead_dist > self.max_lookahead_dist {
             return Err(invalid(
                 "min_lookahead_dist",
@@ -286,54 +336,6 @@ impl TrackerParams {
                 ),
             ));
         }
-        positive("lookahead_time", self.lookahead_time)?;
-        positive(
-            "rotate_to_heading_angular_vel",
-            self.rotate_to_heading_angular_vel,
-        )?;
-        positive(
-            "rotate_to_heading_min_angle",
-            self.rotate_to_heading_min_angle,
-        )?;
-        if self.rotate_to_heading_min_angle > std::f64::consts::PI {
-            return Err(invalid(
-                "rotate_to_heading_min_angle",
-                format!("{} rad is larger than π", self.rotate_to_heading_min_angle),
-            ));
-        }
-        positive("max_angular_accel", self.max_angular_accel)?;
-        positive(
-            "regulated_linear_scaling_min_radius",
-            self.regulated_linear_scaling_min_radius,
-        )?;
-        non_negative(
-            "regulated_linear_scaling_min_speed",
-            self.regulated_linear_scaling_min_speed,
-        )?;
-        positive(
-            "approach_velocity_scaling_dist",
-            self.approach_velocity_scaling_dist,
-        )?;
-        non_negative(
-            "min_approach_linear_velocity",
-            self.min_approach_linear_velocity,
-        )?;
-        positive(
-            "max_allowed_time_to_collision_up_to_carrot",
-            self.max_allowed_time_to_collision_up_to_carrot,
-        )?;
-        positive(
-            "max_robot_pose_search_dist",
-            self.max_robot_pose_search_dist,
-        )?;
-        positive(
-            "collision_check_resolution",
-            self.collision_check_resolution,
-        )?;
-        positive("circumscribed_radius", self.circumscribed_radius)?;
-        positive("xy_goal_tolerance", self.xy_goal_tolerance)?;
-        positive("yaw_goal_tolerance", self.yaw_goal_tolerance)?;
-        positive("controller_frequency", self.controller_frequency)?;
         Ok(())
     }
 }

@@ -3,11 +3,12 @@
 // Test code: a failed unwrap is a failed test, with its message.
 #![allow(clippy::unwrap_used)]
 
+use antnav_params::ParamError;
 use antnav_track::{RobotLimits, TrackError, Tracker, TrackerParams};
 
 fn rejected_name(params: &TrackerParams) -> String {
     match params.validate() {
-        Err(TrackError::InvalidParameter { name, .. }) => name,
+        Err(TrackError::Parameter(ParamError { name, .. })) => name.to_string(),
         other => panic!("expected InvalidParameter, got {other:?}"),
     }
 }
@@ -121,18 +122,21 @@ fn set_by_nav2_name() {
 fn set_rejects_unknown_names_and_unparsable_values_by_name() {
     let mut p = TrackerParams::default();
     match p.set("lookahead_distance", "0.5") {
-        Err(TrackError::UnknownParameter { name, known }) => {
-            assert_eq!(name, "lookahead_distance");
-            assert!(known.contains("lookahead_dist"));
+        Err(TrackError::Parameter(ParamError { name, reason })) => {
+            assert_eq!(name, "parameter");
+            assert!(reason.contains("`lookahead_distance`"), "{reason}");
+            assert!(reason.contains("lookahead_dist,"), "{reason}");
         }
         other => panic!("{other:?}"),
     }
     match p.set("lookahead_dist", "far") {
-        Err(TrackError::InvalidParameter { name, .. }) => assert_eq!(name, "lookahead_dist"),
+        Err(TrackError::Parameter(ParamError { name, .. })) => assert_eq!(name, "lookahead_dist"),
         other => panic!("{other:?}"),
     }
-    match p.set("use_rotate_to_heading", "1") {
-        Err(TrackError::InvalidParameter { name, .. }) => assert_eq!(name, "use_rotate_to_heading"),
+    match p.set("use_rotate_to_heading", "maybe") {
+        Err(TrackError::Parameter(ParamError { name, .. })) => {
+            assert_eq!(name, "use_rotate_to_heading")
+        }
         other => panic!("{other:?}"),
     }
     assert_eq!(p, TrackerParams::default());
@@ -153,7 +157,11 @@ fn bad_parameters_are_rejected_by_name() {
     assert_eq!(rejected_name(&p), "min_lookahead_dist");
 
     let mut p = TrackerParams::default();
-    p.set("lookahead_time", "NaN").unwrap();
+    match p.set("lookahead_time", "NaN") {
+        Err(TrackError::Parameter(ParamError { name, .. })) => assert_eq!(name, "lookahead_time"),
+        other => panic!("{other:?}"),
+    }
+    let p = with(|p| p.lookahead_time = f64::NAN);
     assert_eq!(rejected_name(&p), "lookahead_time");
 
     let p = with(|p| p.desired_linear_vel = f64::INFINITY);
@@ -171,7 +179,9 @@ fn bad_parameters_are_rejected_by_name() {
     let mut limits = burger();
     limits.max_linear_decel_mps2 = f64::NAN;
     match Tracker::new(TrackerParams::default(), limits) {
-        Err(TrackError::InvalidParameter { name, .. }) => assert_eq!(name, "max_linear_decel_mps2"),
+        Err(TrackError::Parameter(ParamError { name, .. })) => {
+            assert_eq!(name, "max_linear_decel_mps2")
+        }
         other => panic!("{other:?}"),
     }
 }

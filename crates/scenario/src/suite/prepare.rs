@@ -1,6 +1,7 @@
 //! Loading and checking everything a suite names before any job runs, and expanding its
 //! scenarios into jobs.
 
+use antnav_planners::{ParamError, RequestError};
 use std::path::Path;
 
 use antnav_grid::io::{matrix, movingai, ros};
@@ -268,7 +269,8 @@ pub fn prepare(
                 let request = PlanRequest::new(&grid, start, goal).with_diagonal(def.diagonal);
                 check_endpoints(&request).map_err(|e| {
                     let (line, key) = match e {
-                        PlanError::GoalOccupied { .. } | PlanError::GoalOutOfBounds { .. } => {
+                        PlanError::Request(RequestError::GoalOccupied { .. })
+                        | PlanError::Request(RequestError::GoalOutOfBounds { .. }) => {
                             (def.goal_line, "goal")
                         }
                         _ => (def.start_line, "start"),
@@ -414,10 +416,11 @@ pub fn prepare(
             }
         };
         // Planner names and overrides: build each once (plan scenarios keep them).
-        let needs_objective = def
-            .planners
-            .iter()
-            .any(|p| registry::needs_objective(p, &def.overrides_for(p)));
+        let needs_objective = def.planners.iter().any(|p| {
+            registry::planner(p)
+                .and_then(|row| row.uses_objective(&def.overrides_for(p)))
+                .unwrap_or(false)
+        });
         if needs_objective {
             let objective = match calibrated.iter().find(|(r, _)| *r == def.robot) {
                 Some((_, o)) => *o,
@@ -433,9 +436,9 @@ pub fn prepare(
         for p in &def.planners {
             let planner = registry::make_planner_for(p, &def.overrides_for(p), &prepared.objective)
                 .map_err(|e| match e {
-                    PlanError::InvalidParameter {
+                    PlanError::Parameter(ParamError {
                         name: "planner", ..
-                    } => fail(def.planners_line, "planners", e.to_string()),
+                    }) => fail(def.planners_line, "planners", e.to_string()),
                     _ => fail(def.set_line, "set", format!("planner `{p}`: {e}")),
                 })?;
             if def.kind == ScenarioKind::Plan {
