@@ -63,7 +63,7 @@ pub(crate) enum EtaModel {
         angle_weight: f64,
     },
     /// MAACO's heuristic (Wu et al. 2023): `1 / (g d_Sj + h d_jT + a c_j)`, see
-    /// [`super::variants::maaco_ln_eta`].
+    /// [`super::transition::maaco_ln_eta`].
     Maaco {
         /// w_hmax of h.
         w_hmax: f64,
@@ -400,7 +400,7 @@ impl<'a> Transition<'a> {
                     w_hmax,
                     w_hmin,
                 );
-                super::variants::maaco_ln_eta(
+                super::transition::maaco_ln_eta(
                     h,
                     d_sj,
                     d_jt,
@@ -638,7 +638,7 @@ impl<'a> Transition<'a> {
                 }
             }
             if let Some((order, limit)) = self.candidates {
-                bits = u32::from(super::variants::limit_candidates(
+                bits = u32::from(super::transition::limit_candidates(
                     bits as u8, &order[ci], limit,
                 ));
             }

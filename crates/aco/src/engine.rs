@@ -45,6 +45,7 @@ use super::pheromone::PheromoneField;
 use super::schedule::{alpha_at, beta_at, epsilon0, q_at, rho_at, tau_bounds, tau_min_p_best};
 use super::topology::Topology;
 use super::variants::{self, Q0Rule, RhoRule};
+use super::{genetic, pheromone, ranking, transition};
 use antnav_grid::path::count_turns;
 use antnav_metrics::PathMetrics;
 use antnav_plan::stats::{convergence, iteration_stats};
@@ -136,7 +137,7 @@ pub(crate) fn run_counting(
     let mut field = if vc.line_pheromone {
         PheromoneField::from_node_values(
             &topo,
-            &variants::line_pheromone_nodes(&topo, config.tau_initial),
+            &pheromone::line_pheromone_nodes(&topo, config.tau_initial),
         )
     } else {
         PheromoneField::new(&topo, config.tau_initial, config.nonuniform_pheromone)
@@ -169,9 +170,9 @@ pub(crate) fn run_counting(
             .iter()
             .map(|d| d - half_cell_m)
             .collect();
-        variants::guide_scores(&topo, vc, &clearance_m)
+        transition::guide_scores(&topo, vc, &clearance_m)
     });
-    let candidate_order = (vc.candidate_limit > 0).then(|| variants::goal_direction_order(&topo));
+    let candidate_order = (vc.candidate_limit > 0).then(|| transition::goal_direction_order(&topo));
     let ranking = if config.objective_ranking {
         let field = distance_transform(grid);
         Ranking::Objective {
@@ -331,7 +332,7 @@ pub(crate) fn run_counting(
             let length = w.length_cells();
             let key = match &ranking {
                 Ranking::Length if vc.path_index => {
-                    variants::path_index(length, &w.dirs, vc.k_length, vc.k_smooth, vc.k_energy)
+                    ranking::path_index(length, &w.dirs, vc.k_length, vc.k_smooth, vc.k_energy)
                 }
                 Ranking::Length => length,
                 Ranking::Objective {
@@ -340,7 +341,7 @@ pub(crate) fn run_counting(
                 } => objective_of(&topo, grid, &w.cells, clearance_m, config)?,
             };
             if vc.tie_break_turns {
-                turns[ant] = variants::turns_and_heading_change(&w.dirs).0;
+                turns[ant] = ranking::turns_and_heading_change(&w.dirs).0;
             }
             lengths.push(length);
             keys.push(key);
@@ -372,14 +373,14 @@ pub(crate) fn run_counting(
                 .collect();
             let mut rng = ChaCha8Rng::from_seed(key);
             rng.set_stream(stream_id(k, u32::MAX as usize));
-            variants::genetic_step(&topo, &parents, vc, &mut rng)
+            genetic::genetic_step(&topo, &parents, vc, &mut rng)
         } else {
             None
         };
         let mut iteration_best_key = iteration_best.map(|(_, key)| key);
         if let Some(child) = &offspring {
             let length = child.length_cells();
-            let child_turns = variants::turns_and_heading_change(&child.dirs).0;
+            let child_turns = ranking::turns_and_heading_change(&child.dirs).0;
             if iteration_best_key.is_none_or(|b| length < b) {
                 iteration_best_key = Some(length);
             }

@@ -15,14 +15,21 @@
 //!   iteration, ant).
 //! - `coarse`: the coarse-to-fine colony of the `coarse` option (the colony on a lattice of
 //!   blocks, then an exact search in a corridor of its route; off by default).
-//! - [`variants`]: the rules of IAACO, IACO, MAACO and HGA-ACO, the variants the paper
-//!   compares with (presets [`VARIANT_NAMES`]).
+//! - [`variants`]: the options of IAACO, IACO, MAACO and HGA-ACO, the variants the paper
+//!   compares with (presets [`VARIANT_NAMES`]), their sources and every guessed detail; their
+//!   rules by concern: [`transition`] (IAACO's angle guidance and obstacle exclusion, MAACO's
+//!   candidate set and heuristic), [`ranking`] (IAACO's path index), `pheromone` (MAACO's
+//!   initial field along the start-target line) and [`genetic`] (HGA-ACO's genetic step).
+//! - `parameters`: every `--set` key, declared once ([`PARAMETERS`]).
 //!
 //! Equation readings follow `shared/docs/paper-notes.md`; where it marks a reading as a choice,
 //! the choice is an option of [`AcoConfig`] with a documented default.
 
 pub mod config;
+pub mod genetic;
+pub mod ranking;
 pub mod schedule;
+pub mod transition;
 pub mod variants;
 
 mod ant;

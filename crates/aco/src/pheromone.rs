@@ -56,7 +56,7 @@ impl PheromoneField {
     }
 
     /// Initial pheromone from a value per node: edge i → j starts at `node_tau[j]` (MAACO's
-    /// line pheromone, see [`super::variants::line_pheromone`]). Edges that are not allowed
+    /// line pheromone, see [`line_pheromone`]). Edges that are not allowed
     /// hold `ln 0 = −∞`.
     pub fn from_node_values(topo: &Topology, node_tau: &[f64]) -> Self {
         let mut ln_tau = vec![f64::NEG_INFINITY; topo.cells * 8];
@@ -217,6 +217,26 @@ impl PheromoneField {
     }
 }
 
+/// MAACO's initial pheromone of a cell, `τ_i0 = d_ST / (d_Si + d_iT) · t0` (1 on the straight
+/// segment S–T, smaller away from it). A cell at S and T at once gets `t0`.
+pub(crate) fn line_pheromone(d_si: f64, d_it: f64, d_st: f64, t0: f64) -> f64 {
+    let sum = d_si + d_it;
+    if sum <= 0.0 { t0 } else { d_st / sum * t0 }
+}
+
+/// The node values of [`line_pheromone`] for every cell, distances between cell centres in
+/// cells.
+pub(crate) fn line_pheromone_nodes(topo: &Topology, t0: f64) -> Vec<f64> {
+    let s = topo.coord(topo.start);
+    (0..topo.cells)
+        .map(|i| {
+            let c = topo.coord(i as u32);
+            let d_si = (c.x as f64 - s.x as f64).hypot(c.y as f64 - s.y as f64);
+            line_pheromone(d_si, topo.d_goal[i], topo.d_st, t0)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -287,5 +307,17 @@ mod tests {
         let e = 2 * 8;
         let expect = (-1.0 / topo.d_st).exp() * 3.0 / 8.0;
         assert!((f.tau(e) - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn maaco_pheromone_is_one_on_the_line_and_smaller_off_it() {
+        close_to(line_pheromone(3.0, 2.0, 5.0, 1.0), 1.0);
+        // A cell at (0, 4) with S = (0, 0), T = (3, 0): d_Si = 4, d_iT = 5, d_ST = 3.
+        close_to(line_pheromone(4.0, 5.0, 3.0, 2.0), 2.0 * 3.0 / 9.0);
+        close_to(line_pheromone(0.0, 0.0, 0.0, 0.7), 0.7);
+    }
+
+    fn close_to(a: f64, b: f64) {
+        assert!((a - b).abs() < 1e-12, "{a} != {b}");
     }
 }

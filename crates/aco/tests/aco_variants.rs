@@ -10,7 +10,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use antnav_aco::variants::{direction_order, limit_candidates};
+use antnav_aco::transition::{direction_order, limit_candidates};
 use antnav_aco::{AcoConfig, AcoPlanner, VARIANT_NAMES};
 use antnav_grid::io::matrix::read_matrix;
 use antnav_grid::numbering::coord_from_paper_number;

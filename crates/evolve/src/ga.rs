@@ -34,7 +34,8 @@ use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
-use super::{Progress, key_of, length_cells, random_walk, remove_loops, step_is_legal, stream_rng};
+use super::{Progress, key_of, length_cells, random_walk, step_is_legal, stream_rng};
+use antnav_grid::path::remove_loops;
 use antnav_grid::path::traced_cells;
 use antnav_params::{Param, Range, Table};
 use antnav_plan::{PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner, validate_request};

@@ -116,25 +116,6 @@ pub(crate) fn random_walk(
     None
 }
 
-/// `path` with every loop cut out: when a cell comes again, everything after its first visit
-/// up to the repeat is dropped. The result keeps both ends and has no cell twice; each of its
-/// steps is a step of `path`.
-pub(crate) fn remove_loops(path: &[GridCoord]) -> Vec<GridCoord> {
-    let mut out: Vec<GridCoord> = Vec::with_capacity(path.len());
-    let mut at: std::collections::HashMap<GridCoord, usize> = std::collections::HashMap::new();
-    for &c in path {
-        if let Some(&i) = at.get(&c) {
-            for dropped in out.drain(i + 1..) {
-                at.remove(&dropped);
-            }
-        } else {
-            at.insert(c, out.len());
-            out.push(c);
-        }
-    }
-    out
-}
-
 /// Length of a path in cells (Eq. 18–19 at resolution 1).
 pub(crate) fn length_cells(path: &[GridCoord]) -> f64 {
     path_length_m(path, 1.0)
@@ -255,14 +236,6 @@ mod tests {
     }
 
     #[test]
-    fn loops_are_cut_at_the_first_visit() {
-        let p = [c(0, 0), c(1, 0), c(1, 1), c(0, 1), c(1, 0), c(2, 0)];
-        assert_eq!(remove_loops(&p), vec![c(0, 0), c(1, 0), c(2, 0)]);
-        let q = [c(0, 0), c(1, 0), c(0, 0), c(0, 1)];
-        assert_eq!(remove_loops(&q), vec![c(0, 0), c(0, 1)]);
-    }
-
-    #[test]
     fn walks_are_legal_simple_and_seeded() {
         // A wall with one gap at the top (rows top first).
         let rows = vec![
@@ -278,7 +251,7 @@ mod tests {
             let w = random_walk(&g, rule, c(0, 0), c(4, 0), &mut stream_rng(key, 0, i)).unwrap();
             assert_eq!((w[0], w[w.len() - 1]), (c(0, 0), c(4, 0)));
             assert!(w.windows(2).all(|s| step_is_legal(&g, s[0], s[1], rule)));
-            assert_eq!(remove_loops(&w), w);
+            assert_eq!(antnav_grid::path::remove_loops(&w), w);
             let again = random_walk(&g, rule, c(0, 0), c(4, 0), &mut stream_rng(key, 0, i));
             assert_eq!(again.as_ref(), Some(&w));
         }

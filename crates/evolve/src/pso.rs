@@ -31,7 +31,8 @@ use antnav_grid::{GridCoord, reach};
 use rand::RngExt;
 use rayon::prelude::*;
 
-use super::{Progress, key_of, length_cells, remove_loops, stream_rng};
+use super::{Progress, key_of, length_cells, stream_rng};
+use antnav_grid::path::remove_loops;
 use antnav_grid::path::{line_of_sight, traced_cells};
 use antnav_params::{Param, Range, Table};
 use antnav_plan::search::GridSearch;

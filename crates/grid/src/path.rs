@@ -170,3 +170,41 @@ pub fn traced_cells(path: &[GridCoord]) -> Vec<GridCoord> {
     }
     out
 }
+
+/// `path` with every loop cut out: when a cell comes again, everything after its first visit
+/// up to the repeat is dropped. The result keeps both ends and has no cell twice; each of its
+/// steps is a step of `path`. Works on any cell type (grid coordinates, cell indices).
+pub fn remove_loops<C: Copy + Eq + std::hash::Hash>(path: &[C]) -> Vec<C> {
+    let mut out: Vec<C> = Vec::with_capacity(path.len());
+    let mut at: std::collections::HashMap<C, usize> = std::collections::HashMap::new();
+    for &c in path {
+        if let Some(&i) = at.get(&c) {
+            for dropped in out.drain(i + 1..) {
+                at.remove(&dropped);
+            }
+        } else {
+            at.insert(c, out.len());
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(x: usize, y: usize) -> GridCoord {
+        GridCoord::new(x, y)
+    }
+
+    #[test]
+    fn loops_are_cut_at_the_first_visit() {
+        let p = [c(0, 0), c(1, 0), c(1, 1), c(0, 1), c(1, 0), c(2, 0)];
+        assert_eq!(remove_loops(&p), vec![c(0, 0), c(1, 0), c(2, 0)]);
+        let q = [c(0, 0), c(1, 0), c(0, 0), c(0, 1)];
+        assert_eq!(remove_loops(&q), vec![c(0, 0), c(0, 1)]);
+        assert_eq!(remove_loops(&[1u32, 2, 3, 2, 4, 1, 5]), vec![1, 5]);
+        assert_eq!(remove_loops::<u32>(&[]), Vec::<u32>::new());
+    }
+}
