@@ -73,29 +73,8 @@ pub struct DriveArgs {
     format: Format,
     /// Which energy parts `energy_scored_j` adds up: `motion` (the servos above standby, what the
     /// path changes; default), `servos` (motion + standby) or `robot` (+ the other electronics).
-    #[arg(long, value_enum, default_value = "motion")]
-    energy_scope: Scope,
-}
-
-/// `--energy-scope` values (see [`EnergyScope`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Scope {
-    /// The servos' draw above standby.
-    Motion,
-    /// Both servos, motion + standby.
-    Servos,
-    /// Servos and the other electronics.
-    Robot,
-}
-
-impl From<Scope> for EnergyScope {
-    fn from(scope: Scope) -> Self {
-        match scope {
-            Scope::Motion => EnergyScope::Motion,
-            Scope::Servos => EnergyScope::Servos,
-            Scope::Robot => EnergyScope::Robot,
-        }
-    }
+    #[arg(long, default_value = "motion")]
+    energy_scope: EnergyScope,
 }
 
 /// The longest `--for`, s: one simulated day (about 25 s of computing at the simulator's speed
@@ -390,7 +369,7 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
         robot: display_name(&args.robot),
         warnings,
         physics_hz: args.physics_hz,
-        energy_scope: args.energy_scope.into(),
+        energy_scope: args.energy_scope,
         baseline: model.electronics.clone(),
         start,
         collector,
@@ -718,7 +697,7 @@ mod tests {
             start: start.map(str::to_owned),
             physics_hz: 200.0,
             format: Format::Json,
-            energy_scope: Scope::Motion,
+            energy_scope: EnergyScope::Motion,
         }
     }
 
@@ -771,7 +750,7 @@ mod tests {
             "2",
             Some("0.6,4.25,0deg"),
         );
-        whole.energy_scope = Scope::Robot;
+        whole.energy_scope = EnergyScope::Robot;
         let whole = to_json(&simulate(&whole).unwrap_or_else(|e| panic!("{e:#}")));
         assert_eq!(whole["energy_scope"], "robot");
         let sum = part("energy_motion_j") + part("energy_standby_j") + part("energy_baseline_j");

@@ -14,20 +14,20 @@
 //! the left and row from the bottom (`x = floor((X − origin_x) / resolution)`); Eq. 1 cell numbers
 //! count from 1 at the top-left, row by row; MovingAI `(x, y)` count rows from the top.
 
-use antnav_planners::RequestError;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
-use antnav_grid::distance::{DistanceField, distance_transform};
+use antnav_grid::distance::distance_transform;
 use antnav_grid::numbering::{
     coord_from_paper_number, coord_from_top_left, paper_number_from_coord, top_left_from_coord,
 };
 use antnav_grid::{CellState, DiagonalRule, GridCoord, OccupancyGrid, inflate};
 use antnav_metrics::summary::RunSummary;
-use antnav_metrics::{MetricsConfig, PathMetrics, SafetyParams};
+use antnav_metrics::{MetricsConfig, SafetyParams};
 use antnav_planners as registry;
-use antnav_planners::{NoopObserver, PlanError, PlanOutcome, PlanRequest, validate_request};
+use antnav_planners::{NoopObserver, PlanError, PlanOutcome};
+use antnav_scenario::query::summarise;
+use antnav_scenario::{InflationBlame, PlanQuery, PlanRun, Scored};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 
@@ -295,13 +295,13 @@ struct Inflation {
     why: String,
 }
 
-/// Explains a planning error that inflation caused: an endpoint free on the map but covered by
-/// the inflated obstacles, or a query the uninflated map connects.
+/// Explains a planning error that inflation caused (see [`PlanQuery::blame_inflation`]), in
+/// the user's words.
 fn blame_inflation(
+    query: &PlanQuery<'_>,
     map: &OccupancyGrid,
     inflation: &Inflation,
     endpoints: [&Endpoint; 2],
-    diagonal: DiagonalRule,
     error: &PlanError,
 ) -> Option<String> {
     if inflation.radius_m <= 0.0 {
@@ -309,55 +309,26 @@ fn blame_inflation(
     }
     let r = format!("{:.3} m ({})", inflation.radius_m, inflation.why);
     let advice = "move it, or give a smaller --inflate-m (below the robot's radius the path may touch obstacles)";
-    match error {
-        PlanError::Request(RequestError::StartOccupied { .. })
-        | PlanError::Request(RequestError::GoalOccupied { .. }) => {
-            let e = if matches!(
-                error,
-                PlanError::Request(RequestError::StartOccupied { .. })
-            ) {
-                endpoints[0]
-            } else {
-                endpoints[1]
-            };
-            map.is_free(e.cell).then(|| {
-                format!(
-                    "the {} {} is free on the map but closer than the inflation radius {r} to an obstacle; {advice}",
-                    e.which,
-                    grid_and_world(map, e.cell)
-                )
-            })
+    Some(match query.blame_inflation(map, error)? {
+        InflationBlame::EndpointCovered { goal } => {
+            let e = endpoints[usize::from(goal)];
+            format!(
+                "the {} {} is free on the map but closer than the inflation radius {r} to an obstacle; {advice}",
+                e.which,
+                grid_and_world(map, e.cell)
+            )
         }
-        PlanError::NoPath(_) => {
-            let raw =
-                PlanRequest::new(map, endpoints[0].cell, endpoints[1].cell).with_diagonal(diagonal);
-            validate_request(&raw).is_ok().then(|| {
-                format!(
-                    "the map without inflation connects start and goal, but obstacles inflated by {r} close every way (a passage narrower than the robot); give a smaller --inflate-m to see the tight path"
-                )
-            })
-        }
-        _ => None,
-    }
-}
-
-/// Minimum clearance of a path, m: the distance from the centres of the cells it passes through
-/// (an any-angle path's segments included, `traced_cells`) to the nearest obstacle cell centre of
-/// the map before inflation (infinite with no obstacle).
-fn min_clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
-    antnav_grid::path::traced_cells(path)
-        .into_iter()
-        .map(|c| distance.distance_m(c))
-        .fold(f64::INFINITY, f64::min)
+        InflationBlame::PassageClosed => format!(
+            "the map without inflation connects start and goal, but obstacles inflated by {r} close every way (a passage narrower than the robot); give a smaller --inflate-m to see the tight path"
+        ),
+    })
 }
 
 /// A planner's run, for output and pictures.
 struct RunRecord {
     planner: String,
-    result: Result<PlanOutcome, PlanError>,
-    metrics: Option<PathMetrics>,
-    clearance_m: Option<f64>,
-    compute_time_s: f64,
+    run: PlanRun,
+    scored: Option<Scored>,
 }
 
 /// Runs `antnav plan`.
@@ -437,12 +408,18 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             }
         }
     }
-    let request = PlanRequest::new(&grid, start.cell, goal.cell).with_diagonal(args.diagonal);
-    if let Err(e) = validate_request(&request) {
+    let query = PlanQuery {
+        grid: &grid,
+        start: start.cell,
+        goal: goal.cell,
+        diagonal: args.diagonal,
+        cancel: None,
+    };
+    if let Err(e) = query.validate() {
         eprintln!("error: {}: {e}", args.map.display());
         eprintln!("  {}", describe(&grid, &start));
         eprintln!("  {}", describe(&grid, &goal));
-        if let Some(why) = blame_inflation(&map, &inflation, [&start, &goal], args.diagonal, &e) {
+        if let Some(why) = blame_inflation(&query, &map, &inflation, [&start, &goal], &e) {
             eprintln!("  {why}");
         }
         return Ok(exit_code_for(&e));
@@ -492,10 +469,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         planners.push(planner);
     }
     let detail = planners.len() == 1 && args.runs == 1;
-    let optimum_m = registry::make_planner("dijkstra", &[])?
-        .plan(&request, 0, &mut NoopObserver)
-        .ok()
-        .map(|o| o.length_m);
+    let optimum_m = query.optimum_m();
     let progress = crate::progress::bar(
         (planners.len() * args.runs) as u64,
         "planning",
@@ -505,25 +479,23 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let mut run_values = Vec::new();
     let mut summaries = Vec::new();
     for planner in &planners {
-        let mut results = Vec::with_capacity(args.runs);
+        let mut runs = Vec::with_capacity(args.runs);
         for r in 0..args.runs {
             progress.set_message(format!("{} run {}/{}", planner.name(), r + 1, args.runs));
             let seed = args.seed.wrapping_add(r as u64);
-            let t0 = Instant::now();
-            let result = match recording.as_mut() {
-                Some(observer) => planner.plan(
-                    &request,
+            let run = match recording.as_mut() {
+                Some(observer) => query.plan(
+                    planner.as_ref(),
                     seed,
                     &mut RecordPlan {
                         observer,
                         grid: &grid,
                     },
                 ),
-                None => planner.plan(&request, seed, &mut NoopObserver),
+                None => query.plan(planner.as_ref(), seed, &mut NoopObserver),
             };
-            let compute_time_s = t0.elapsed().as_secs_f64();
             progress.inc(1);
-            if let (Some(observer), Ok(o)) = (recording.as_mut(), &result) {
+            if let (Some(observer), Ok(o)) = (recording.as_mut(), &run.result) {
                 use antnav_scenario::RunObserver;
                 let points: Vec<nalgebra::Point2<f64>> = o
                     .path
@@ -538,39 +510,30 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                     observer.on_paths(&points, &points, &pose(a), &pose(b));
                 }
             }
-            if let Err(e @ PlanError::Parameter(_)) = &result {
+            if let Err(e @ PlanError::Parameter(_)) = &run.result {
                 progress.finish_and_clear();
                 bail!("--planner {}: {e}", planner.name());
             }
-            let (metrics, clearance_m) = match &result {
-                Ok(o) => {
-                    let config = MetricsConfig {
-                        time_term_s: compute_time_s,
-                        ..objective
-                    };
-                    (
-                        Some(PathMetrics::evaluate(&o.path, &map, &distance, &config)?),
-                        Some(min_clearance_m(&o.path, &distance)),
-                    )
-                }
-                Err(_) => (None, None),
+            let scored = match &run.result {
+                Ok(o) => Some(PlanQuery::score(
+                    o,
+                    &map,
+                    &distance,
+                    &objective,
+                    run.compute_time_s,
+                )?),
+                Err(_) => None,
             };
             let record = RunRecord {
                 planner: planner.name().to_string(),
-                result: result.clone(),
-                metrics,
-                clearance_m,
-                compute_time_s,
+                run: run.clone(),
+                scored,
             };
             run_values.push(run_json(&record, r, seed, &grid));
             records.push(record);
-            results.push((result, compute_time_s));
+            runs.push(run);
         }
-        summaries.push(RunSummary::from_outcomes(
-            planner.name(),
-            &results,
-            optimum_m,
-        ));
+        summaries.push(summarise(planner.name(), &runs, optimum_m));
     }
     progress.finish_and_clear();
 
@@ -591,8 +554,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             goal.cell,
         )?;
     }
-    let blame = records.iter().find_map(|r| match &r.result {
-        Err(e) => blame_inflation(&map, &inflation, [&start, &goal], args.diagonal, e),
+    let blame = records.iter().find_map(|r| match &r.run.result {
+        Err(e) => blame_inflation(&query, &map, &inflation, [&start, &goal], e),
         Ok(_) => None,
     });
     match args.format {
@@ -635,7 +598,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let every_planner_found_a_path = summaries.iter().all(|s| s.successes > 0);
     Ok(if every_planner_found_a_path {
         ExitCode::SUCCESS
-    } else if let Some(Err(e)) = records.first().map(|r| &r.result).filter(|_| detail) {
+    } else if let Some(Err(e)) = records.first().map(|r| &r.run.result).filter(|_| detail) {
         exit_code_for(e)
     } else {
         ExitCode::from(1)
@@ -646,7 +609,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 fn best_runs(records: &[RunRecord]) -> Vec<crate::pictures::PlannedPath> {
     let mut best: Vec<(&str, &PlanOutcome)> = Vec::new();
     for r in records {
-        let Ok(o) = &r.result else { continue };
+        let Ok(o) = &r.run.result else { continue };
         match best.iter_mut().find(|(p, _)| *p == r.planner) {
             Some((_, b)) => {
                 if o.length_m < b.length_m || (o.length_m == b.length_m && o.turns < b.turns) {
@@ -716,13 +679,13 @@ fn run_json(r: &RunRecord, index: usize, seed: u64, grid: &OccupancyGrid) -> Val
     let mut v = json!({
         "planner": r.planner,
         "run": index + 1,
-        "ok": r.result.is_ok(),
-        "compute_time_s": r.compute_time_s,
+        "ok": r.run.result.is_ok(),
+        "compute_time_s": r.run.compute_time_s,
     });
     if seeded(&r.planner) {
         v["seed"] = json!(seed);
     }
-    match &r.result {
+    match &r.run.result {
         Ok(o) => {
             v["length_m"] = json!(o.length_m);
             v["turns"] = json!(o.turns);
@@ -733,8 +696,13 @@ fn run_json(r: &RunRecord, index: usize, seed: u64, grid: &OccupancyGrid) -> Val
                     .collect::<Vec<_>>()
             );
             v["path_cells"] = json!(o.path.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>());
-            v["min_clearance_m"] = json!(r.clearance_m.filter(|c| c.is_finite()));
-            v["metrics"] = json!(r.metrics);
+            v["min_clearance_m"] = json!(
+                r.scored
+                    .as_ref()
+                    .map(|s| s.clearance_m)
+                    .filter(|c| c.is_finite())
+            );
+            v["metrics"] = json!(r.scored.as_ref().map(|s| s.metrics));
             let c = o.stats.convergence.unwrap_or_default();
             v["stats"] = json!({
                 "nodes_expanded": o.stats.nodes_expanded,
@@ -837,7 +805,7 @@ fn print_detail(
     safety: &SafetyParams,
 ) {
     let planner = &record.planner;
-    let o = match &record.result {
+    let o = match &record.run.result {
         Ok(o) => o,
         Err(e) => {
             println!("{planner}: no path: {e}");
@@ -887,13 +855,13 @@ fn print_detail(
     println!("planner        {planner} ({}{seed})", args.diagonal);
     println!("length         {:.4} m", o.length_m);
     println!("turns          {}", o.turns);
-    match record.clearance_m {
+    match record.scored.as_ref().map(|s| s.clearance_m) {
         Some(c) if c.is_finite() => println!(
             "min clearance  {c:.3} m (path cell centres to the nearest obstacle cell centre, uninflated map)"
         ),
         _ => println!("min clearance  no obstacle on the map"),
     }
-    if let Some(m) = &record.metrics {
+    if let Some(m) = record.scored.as_ref().map(|s| &s.metrics) {
         if m.dangerous_points == 0 {
             println!(
                 "safety S       no dangerous point (every path cell at least R_s = {:.3} m from obstacles; Eq. 22 then gives S = {:.1} m, in the JSON)",
@@ -914,7 +882,7 @@ fn print_detail(
             m.objective
         );
     }
-    println!("compute time   {:.6} s", record.compute_time_s);
+    println!("compute time   {:.6} s", record.run.compute_time_s);
     println!("path points    {}", o.path.len());
     if small && !kind.is_metric() {
         let (w, h) = (grid.width(), grid.height());

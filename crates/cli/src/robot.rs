@@ -4,10 +4,9 @@
 use std::path::Path;
 
 use antnav_robot::{DiffDriveModel, Electronics, MotorConstants};
-use antnav_scenario::{EnergyBasis, EnergyCalibration, RunSpec, calibrate_for_run};
-use antnav_world::{Bounds, World};
+use antnav_scenario::{AccelLimits, Calibrations, EnergyScope, calibrate_robot};
+use antnav_sim::SimConfig;
 use anyhow::{Context, Result};
-use nalgebra::Point2;
 
 /// The Burger URDF of `robots/`, built in.
 const BURGER_URDF: &str = include_str!("../../../robots/turtlebot3_burger.urdf");
@@ -53,26 +52,17 @@ pub fn load_robot(path: Option<&Path>) -> Result<DiffDriveModel> {
     }
 }
 
-/// The energy calibration of `robot` at the speeds `antnav run` drives it with by default.
-pub fn default_calibration(robot: &DiffDriveModel) -> Result<EnergyCalibration> {
-    let floor = World {
-        name: "calibration".into(),
-        bounds: Bounds {
-            min_m: Point2::new(0.0, 0.0),
-            max_m: Point2::new(1.0, 1.0),
-        },
-        resolution_m: antnav_world::DEFAULT_RESOLUTION_M,
-        obstacles: Vec::new(),
-    };
-    let spec = RunSpec::new(floor, robot.clone(), [0.5, 0.5], [0.5, 0.5], "astar");
-    let (_, _, calibration) =
-        calibrate_for_run(&spec).with_context(|| format!("calibrating {}", robot.name))?;
-    Ok(calibration)
-}
-
-/// The default energy basis's constants for `robot`.
+/// The default energy basis's constants for `robot`, calibrated at the speeds `antnav run`
+/// drives it with by default.
 pub fn default_energy_constants(
     robot: &DiffDriveModel,
 ) -> Result<antnav_metrics::RobotEnergyConstants> {
-    Ok(default_calibration(robot)?.constants(EnergyBasis::default()))
+    let calibrated = calibrate_robot(
+        robot,
+        &SimConfig::default(),
+        &AccelLimits::default(),
+        &Calibrations::default(),
+    )
+    .with_context(|| format!("calibrating {}", robot.name))?;
+    Ok(calibrated.calibration.constants(EnergyScope::default()))
 }

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use antnav_grid::DiagonalRule;
 use antnav_postprocess::PostProcess;
-use antnav_scenario::{EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
+use antnav_scenario::{EnergyScope, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec};
 use anyhow::{Context, Result, bail};
 
 use crate::maps::load_world;
@@ -79,7 +79,7 @@ pub struct RunArgs {
     inflate_m: Option<f64>,
     /// Which power the energy E counts: motion (default), servos or robot.
     #[arg(long, default_value = "motion")]
-    energy_basis: EnergyBasis,
+    energy_basis: EnergyScope,
     /// Physics rate, Hz.
     #[arg(long, default_value_t = 200.0, allow_hyphen_values = true)]
     physics_hz: f64,

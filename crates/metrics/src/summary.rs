@@ -1,7 +1,9 @@
 //! Aggregation of repeated runs of one planner into the paper's table columns (Tables 4, 6, 7,
 //! 9, 11): optimal (best), mean and standard deviation of the path length; best, mean and
 //! standard deviation of the convergence iteration; turns of the best path; plus success rate,
-//! hits of a known optimum and the median compute time.
+//! hits of a known optimum and the median compute time. `antnav plan`, the benchmarks and the
+//! suites' reports all aggregate through [`RunSummary::from_samples`]; compute time is always
+//! the median (robust to the odd slow run of a loaded machine).
 //!
 //! Standard deviations are sample deviations (divisor n − 1, MATLAB's `std`, which the paper's
 //! figures were most likely computed with); one value gives 0. Compute times are measured by
@@ -9,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use antnav_plan::{PlanError, PlanOutcome};
+use antnav_plan::{Convergence, PlanError, PlanOutcome};
 
 /// Relative tolerance for counting a length as a hit of the optimum.
 pub const OPTIMUM_TOLERANCE: f64 = 1e-6;
@@ -63,6 +65,8 @@ pub struct RunSummary {
     pub success_rate: f64,
     /// Path length over the successful runs, m: `best` is the paper's "optimal path".
     pub length_m: Option<Spread>,
+    /// The longest path of the successful runs, m.
+    pub worst_length_m: Option<f64>,
     /// Convergence iteration over the runs that have one, by the first definition of
     /// `paper-notes.md`: the first iteration at which the best-so-far length reaches its final
     /// value. This is the column the tables show.
@@ -85,6 +89,42 @@ pub struct RunSummary {
     pub errors: Vec<(String, usize)>,
 }
 
+/// One run as the summary counts it: its path's length and turns, its convergence iterations
+/// (iterative planners), its compute time, or its error.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunSample {
+    /// Path length, m (`None`: no path).
+    pub length_m: Option<f64>,
+    /// Turns of the path.
+    pub turns: Option<usize>,
+    /// Convergence iterations (`None` for exact searches and failed runs).
+    pub convergence: Option<Convergence>,
+    /// Compute time, s.
+    pub compute_time_s: f64,
+    /// Why there is no path.
+    pub error: Option<String>,
+}
+
+impl RunSample {
+    /// The sample of a planner's result and its compute time.
+    pub fn of(result: &Result<PlanOutcome, PlanError>, compute_time_s: f64) -> Self {
+        match result {
+            Ok(o) => Self {
+                length_m: Some(o.length_m),
+                turns: Some(o.turns),
+                convergence: o.stats.convergence,
+                compute_time_s,
+                error: None,
+            },
+            Err(e) => Self {
+                compute_time_s,
+                error: Some(e.to_string()),
+                ..Self::default()
+            },
+        }
+    }
+}
+
 impl RunSummary {
     /// Summarises `results` (each run's outcome and its compute time, s) of `planner`;
     /// `optimum_m` is the known optimal length (Dijkstra's, same diagonal rule), if any.
@@ -93,6 +133,13 @@ impl RunSummary {
         results: &[(Result<PlanOutcome, PlanError>, f64)],
         optimum_m: Option<f64>,
     ) -> Self {
+        let samples: Vec<RunSample> = results.iter().map(|(r, t)| RunSample::of(r, *t)).collect();
+        Self::from_samples(planner, &samples, optimum_m)
+    }
+
+    /// Summarises `samples` of `planner`: the one aggregation of the paper's table columns,
+    /// for `antnav plan` and the suites' reports alike.
+    pub fn from_samples(planner: &str, samples: &[RunSample], optimum_m: Option<f64>) -> Self {
         let mut lengths = Vec::new();
         let mut conv_first = Vec::new();
         let mut conv_settled = Vec::new();
@@ -100,39 +147,37 @@ impl RunSummary {
         let mut best: Option<(f64, usize)> = None;
         let mut errors: Vec<(String, usize)> = Vec::new();
         let mut hits = 0;
-        for (result, _) in results {
-            match result {
-                Ok(o) => {
-                    lengths.push(o.length_m);
-                    if let Some(opt) = optimum_m
-                        && (o.length_m - opt).abs() <= OPTIMUM_TOLERANCE * opt.abs().max(1.0)
-                    {
-                        hits += 1;
-                    }
-                    if best.is_none_or(|(l, t)| o.length_m < l || (o.length_m == l && o.turns < t))
-                    {
-                        best = Some((o.length_m, o.turns));
-                    }
-                    if let Some(c) = o.stats.convergence {
-                        if let Some(k) = c.best_so_far_reached {
-                            conv_first.push(k as f64);
-                        }
-                        match c.iteration_best_settled {
-                            Some(k) => conv_settled.push(k as f64),
-                            None => never_settled += 1,
-                        }
-                    }
+        for sample in samples {
+            if let Some(length_m) = sample.length_m {
+                lengths.push(length_m);
+                if let Some(opt) = optimum_m
+                    && (length_m - opt).abs() <= OPTIMUM_TOLERANCE * opt.abs().max(1.0)
+                {
+                    hits += 1;
                 }
-                Err(e) => {
-                    let msg = e.to_string();
-                    match errors.iter_mut().find(|(m, _)| *m == msg) {
-                        Some((_, n)) => *n += 1,
-                        None => errors.push((msg, 1)),
+                if let Some(turns) = sample.turns
+                    && best.is_none_or(|(l, t)| length_m < l || (length_m == l && turns < t))
+                {
+                    best = Some((length_m, turns));
+                }
+                if let Some(c) = sample.convergence {
+                    if let Some(k) = c.best_so_far_reached {
+                        conv_first.push(k as f64);
+                    }
+                    match c.iteration_best_settled {
+                        Some(k) => conv_settled.push(k as f64),
+                        None => never_settled += 1,
                     }
                 }
             }
+            if let Some(msg) = &sample.error {
+                match errors.iter_mut().find(|(m, _)| m == msg) {
+                    Some((_, n)) => *n += 1,
+                    None => errors.push((msg.clone(), 1)),
+                }
+            }
         }
-        let mut times: Vec<f64> = results.iter().map(|(_, t)| *t).collect();
+        let mut times: Vec<f64> = samples.iter().map(|s| s.compute_time_s).collect();
         times.sort_by(f64::total_cmp);
         let median = (!times.is_empty()).then(|| {
             let n = times.len();
@@ -144,14 +189,15 @@ impl RunSummary {
         });
         Self {
             planner: planner.to_string(),
-            runs: results.len(),
+            runs: samples.len(),
             successes: lengths.len(),
-            success_rate: if results.is_empty() {
+            success_rate: if samples.is_empty() {
                 0.0
             } else {
-                lengths.len() as f64 / results.len() as f64
+                lengths.len() as f64 / samples.len() as f64
             },
             length_m: Spread::of(&lengths),
+            worst_length_m: lengths.iter().copied().reduce(f64::max),
             convergence_best_so_far: Spread::of(&conv_first),
             convergence_settled: Spread::of(&conv_settled),
             never_settled,

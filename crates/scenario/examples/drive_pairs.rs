@@ -10,7 +10,7 @@
 use std::path::PathBuf;
 
 use antnav_scenario::{
-    EnergyBasis, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec, analytic_energy_on, run,
+    EnergyScope, NoopRunObserver, Outcome, PairsFile, RunOutput, RunSpec, analytic_energy_on, run,
 };
 use rayon::prelude::*;
 
@@ -137,7 +137,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     r.energy_j,
                     r.e_analytic_j.unwrap_or(f64::NAN),
                     r.energy_motion_j,
-                    analytic_energy_on(o, EnergyBasis::Motion).unwrap_or(f64::NAN),
+                    analytic_energy_on(o, EnergyScope::Motion).unwrap_or(f64::NAN),
                     r.r_analytic.unwrap_or(f64::NAN),
                     r.r_measured.unwrap_or(f64::NAN),
                     r.planning_time_s,
@@ -186,14 +186,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|o| {
                 let r = &o.result;
                 let measured = r.energy_motion_j + r.energy_standby_j + r.energy_baseline_j;
-                let analytic = analytic_energy_on(o, EnergyBasis::Robot).unwrap_or(0.0);
+                let analytic = analytic_energy_on(o, EnergyScope::Robot).unwrap_or(0.0);
                 ((analytic - measured) / measured).abs()
             })
             .collect();
         let err_motion: Vec<f64> = ok
             .iter()
             .map(|o| {
-                ((analytic_energy_on(o, EnergyBasis::Motion).unwrap_or(0.0)
+                ((analytic_energy_on(o, EnergyScope::Motion).unwrap_or(0.0)
                     - o.result.energy_motion_j)
                     / o.result.energy_motion_j)
                     .abs()

@@ -13,15 +13,17 @@
 //! `μ1` (per radian of heading change) stays 0: `E_θ = P·θ/ω` already charges every radian
 //! turned in place, and a non-zero `μ1` would count rotation twice.
 
+use std::sync::{Arc, Mutex};
+
 use antnav_metrics::RobotEnergyConstants;
 use antnav_robot::DiffDriveModel;
-use antnav_sim::{DriveCommand, Sim, SimConfig};
+use antnav_sim::{DriveCommand, EnergyScope, Sim, SimConfig};
 use antnav_world::{Bounds, World};
 use nalgebra::{Isometry2, Point2};
 use serde::Serialize;
 
 use crate::ScenarioError;
-use crate::energy::{EnergyBasis, PowerParts};
+use crate::energy::PowerParts;
 
 /// Durations of the calibration scripts, s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -58,7 +60,7 @@ pub struct MeanPower {
 
 impl MeanPower {
     /// The mean power counted on `basis`.
-    pub fn on(&self, basis: EnergyBasis) -> f64 {
+    pub fn on(&self, basis: EnergyScope) -> f64 {
         PowerParts {
             motion_w: self.motion_w,
             standby_w: self.standby_w,
@@ -97,8 +99,8 @@ impl EnergyCalibration {
     /// The constants of Eq. 24–28 on `basis`: `U` the supply voltage, `I` the cruise power
     /// over `U`, `v` and `ω` as measured, `P` the spin power, `μ1 = 0`, `μ2` the stop-and-go
     /// extra energy (never below 0).
-    pub fn constants(&self, basis: EnergyBasis) -> RobotEnergyConstants {
-        let index = EnergyBasis::ALL
+    pub fn constants(&self, basis: EnergyScope) -> RobotEnergyConstants {
+        let index = EnergyScope::ALL
             .iter()
             .position(|&b| b == basis)
             .unwrap_or(1);
@@ -111,6 +113,82 @@ impl EnergyCalibration {
             mu1_j_per_rad: 0.0,
             mu2_j_per_turn: self.stop_go_extra_j[index].max(0.0),
         }
+    }
+}
+
+/// Calibrations already measured, shared by the runs of a process so that a robot is driven
+/// through the scripts once for each pair of speeds, however many runs use it.
+///
+/// An entry is keyed by everything a calibration depends on: the robot model (every field, as
+/// read from its URDF and sidecar, so two robots from the same files share an entry), the
+/// simulator settings, the commanded speed and rate, and the script. A calibration is a
+/// deterministic function of those, so an entry is what [`calibrate`] would compute again.
+/// Cloning shares the cache; [`Default`] starts an empty one.
+#[derive(Debug, Clone, Default)]
+pub struct Calibrations {
+    entries: Arc<Mutex<Vec<(CalibrationKey, EnergyCalibration)>>>,
+}
+
+/// What a calibration depends on.
+#[derive(Debug, Clone, PartialEq)]
+struct CalibrationKey {
+    model: DiffDriveModel,
+    sim: SimConfig,
+    speed_mps: f64,
+    rate_radps: f64,
+    script: CalibrationScript,
+}
+
+impl Calibrations {
+    /// [`calibrate`], measured once per key and then read from the cache.
+    pub fn calibrate(
+        &self,
+        model: &DiffDriveModel,
+        sim_config: &SimConfig,
+        commanded_speed_mps: f64,
+        commanded_rate_radps: f64,
+        script: CalibrationScript,
+    ) -> Result<EnergyCalibration, ScenarioError> {
+        let key = CalibrationKey {
+            model: model.clone(),
+            sim: sim_config.clone(),
+            speed_mps: commanded_speed_mps,
+            rate_radps: commanded_rate_radps,
+            script,
+        };
+        if let Some(found) = self.find(&key) {
+            return Ok(found);
+        }
+        // Measured outside the lock: parallel runs of other robots go on meanwhile, and two
+        // runs that race on one key compute the same value.
+        let measured = calibrate(
+            model,
+            sim_config,
+            commanded_speed_mps,
+            commanded_rate_radps,
+            script,
+        )?;
+        if let Ok(mut entries) = self.entries.lock()
+            && !entries.iter().any(|(k, _)| *k == key)
+        {
+            entries.push((key, measured));
+        }
+        Ok(measured)
+    }
+
+    /// How many calibrations were measured.
+    pub fn len(&self) -> usize {
+        self.entries.lock().map_or(0, |e| e.len())
+    }
+
+    /// Whether none was measured yet.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn find(&self, key: &CalibrationKey) -> Option<EnergyCalibration> {
+        let entries = self.entries.lock().ok()?;
+        entries.iter().find(|(k, _)| k == key).map(|(_, c)| *c)
     }
 }
 
@@ -155,12 +233,8 @@ impl Window {
         }
     }
 
-    fn on(&self, basis: EnergyBasis) -> f64 {
-        match basis {
-            EnergyBasis::Motion => self.energy[0],
-            EnergyBasis::Servos => self.energy[0] + self.energy[1],
-            EnergyBasis::Robot => self.energy.iter().sum(),
-        }
+    fn on(&self, scope: EnergyScope) -> f64 {
+        scope.power_w(self.energy[0], self.energy[1], self.energy[2])
     }
 }
 
@@ -248,7 +322,7 @@ pub fn calibrate(
     let time_s = stopping.time_s + going.time_s;
     let cruise_time_s = distance_m / cruise_speed_mps;
     let mut stop_go_extra_j = [0.0; 3];
-    for (i, basis) in EnergyBasis::ALL.into_iter().enumerate() {
+    for (i, basis) in EnergyScope::ALL.into_iter().enumerate() {
         let spent = stopping.on(basis) + going.on(basis);
         let at_cruise = cruising.on(basis) / cruising.time_s * cruise_time_s;
         let standing = rest.on(basis) / rest.time_s * (time_s - cruise_time_s);

@@ -1,7 +1,8 @@
-//! Power and energy as a run accounts them: the parts the simulator reports, the basis the
-//! paper's E is computed on, and the rotation-in-place classification of Eq. 28's `t_θ`.
+//! Power and energy as a run accounts them: the parts the simulator reports (counted in the
+//! simulator's [`EnergyScope`], the basis the paper's E is computed on) and the
+//! rotation-in-place classification of Eq. 28's `t_θ`.
 
-use antnav_sim::SimStep;
+use antnav_sim::{EnergyScope, SimStep};
 use serde::Serialize;
 
 /// Power drawn over one step, split by what causes it, W.
@@ -25,74 +26,9 @@ impl PowerParts {
         }
     }
 
-    /// The power counted on `basis`, W.
-    pub fn on(&self, basis: EnergyBasis) -> f64 {
-        match basis {
-            EnergyBasis::Motion => self.motion_w,
-            EnergyBasis::Servos => self.motion_w + self.standby_w,
-            EnergyBasis::Robot => self.motion_w + self.standby_w + self.baseline_w,
-        }
-    }
-}
-
-/// Which power the paper's E (Eq. 24–28) counts, measured and analytic alike; the same
-/// choice as the simulator's [`antnav_sim::EnergyScope`], with the same names and default.
-///
-/// Default [`EnergyBasis::Motion`]: the servos' draw above standby, what the path's length and
-/// turns change. Standby and the other electronics grow with the duration alone, so scoring
-/// with them ranks paths by time; `Servos` adds the standby, `Robot` everything the battery
-/// supplies (a whole-robot budget).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum EnergyBasis {
-    /// The servos' draw above standby.
-    #[default]
-    Motion,
-    /// Both servos' whole draw (motion + standby).
-    Servos,
-    /// Servos plus the robot's other electronics.
-    Robot,
-}
-
-impl From<EnergyBasis> for antnav_sim::EnergyScope {
-    fn from(b: EnergyBasis) -> Self {
-        match b {
-            EnergyBasis::Motion => Self::Motion,
-            EnergyBasis::Servos => Self::Servos,
-            EnergyBasis::Robot => Self::Robot,
-        }
-    }
-}
-
-impl EnergyBasis {
-    /// Every basis, in order.
-    pub const ALL: [EnergyBasis; 3] =
-        [EnergyBasis::Motion, EnergyBasis::Servos, EnergyBasis::Robot];
-
-    /// The name used in flags and files.
-    pub fn name(self) -> &'static str {
-        match self {
-            EnergyBasis::Motion => "motion",
-            EnergyBasis::Servos => "servos",
-            EnergyBasis::Robot => "robot",
-        }
-    }
-}
-
-impl std::str::FromStr for EnergyBasis {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|b| b.name() == s)
-            .ok_or_else(|| format!("unknown energy basis `{s}` (known: motion, servos, robot)"))
-    }
-}
-
-impl std::fmt::Display for EnergyBasis {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+    /// The power counted in `scope`, W.
+    pub fn on(&self, scope: EnergyScope) -> f64 {
+        scope.power_w(self.motion_w, self.standby_w, self.baseline_w)
     }
 }
 

@@ -22,19 +22,22 @@ pub mod energy;
 mod error;
 pub mod pairs;
 pub mod plots;
+pub mod query;
 pub mod record;
 mod result;
 pub mod run;
 pub mod suite;
 
-pub use calibrate::{CalibrationScript, EnergyCalibration, calibrate};
-pub use energy::{EnergyBasis, PowerParts, RotationThresholds};
+pub use antnav_sim::EnergyScope;
+pub use calibrate::{CalibrationScript, Calibrations, EnergyCalibration, calibrate};
+pub use energy::{PowerParts, RotationThresholds};
 pub use error::ScenarioError;
 pub use pairs::{Pair, PairsFile};
+pub use query::{InflationBlame, PlanQuery, PlanRun, Scored};
 pub use record::RecordingObserver;
 pub use result::{Outcome, RunResult, StageTimes};
 pub use run::{
-    AccelLimits, FootprintChecker, NoopRunObserver, RunObserver, RunOutput, RunSpec,
+    AccelLimits, Calibrated, FootprintChecker, NoopRunObserver, RunObserver, RunOutput, RunSpec,
     TrajectorySample, analytic_energy_on, approach_extra_time_s, calibrate_for_run,
-    default_inflation_m, robot_limits, run, tracker_params,
+    calibrate_robot, default_inflation_m, robot_limits, run, tracker_params,
 };

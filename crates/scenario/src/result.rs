@@ -53,7 +53,7 @@ impl std::fmt::Display for Outcome {
 ///   model.
 ///
 /// Both use the same weights (Table 5's by default) and the same energy basis (see
-/// [`crate::EnergyBasis`]). Planning compute time is reported apart (`planning_time_s`) and is
+/// [`crate::EnergyScope`]). Planning compute time is reported apart (`planning_time_s`) and is
 /// not part of either R, so R is reproducible. Fields that need a path are `None` for
 /// `no_path`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

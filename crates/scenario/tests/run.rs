@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use antnav_robot::DiffDriveModel;
 use antnav_scenario::{
-    EnergyBasis, NoopRunObserver, Outcome, RunOutput, RunSpec, ScenarioError, run,
+    EnergyScope, NoopRunObserver, Outcome, RunOutput, RunSpec, ScenarioError, run,
 };
 use antnav_world::{Bounds, Shape, World};
 use nalgebra::Point2;
@@ -152,7 +152,7 @@ fn a_straight_run_costs_what_the_calibrated_analytic_energy_predicts() {
     let world = walled(6.0, 2.0, vec![]);
     let mut spec = RunSpec::new(world, burger(), [0.5, 1.0], [5.5, 1.0], "astar");
     spec.start_yaw_rad = Some(0.0);
-    for basis in EnergyBasis::ALL {
+    for basis in EnergyScope::ALL {
         spec.energy_basis = basis;
         let out = drive(&spec);
         assert_eq!(out.result.outcome, Outcome::Reached, "{}", out.detail);

@@ -195,13 +195,44 @@ pub enum EnergyScope {
 }
 
 impl EnergyScope {
-    /// The scope's name as the CLI spells it.
+    /// Every scope, in order.
+    pub const ALL: [EnergyScope; 3] =
+        [EnergyScope::Motion, EnergyScope::Servos, EnergyScope::Robot];
+
+    /// The scope's name as flags and files spell it.
     pub fn name(self) -> &'static str {
         match self {
             Self::Motion => "motion",
             Self::Servos => "servos",
             Self::Robot => "robot",
         }
+    }
+
+    /// The power counted in this scope from a step's three parts, W (motion, plus standby,
+    /// plus the other electronics, added in that order).
+    pub fn power_w(self, motion_w: f64, standby_w: f64, baseline_w: f64) -> f64 {
+        match self {
+            Self::Motion => motion_w,
+            Self::Servos => motion_w + standby_w,
+            Self::Robot => motion_w + standby_w + baseline_w,
+        }
+    }
+}
+
+impl std::str::FromStr for EnergyScope {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|b| b.name() == s)
+            .ok_or_else(|| format!("unknown energy basis `{s}` (known: motion, servos, robot)"))
+    }
+}
+
+impl std::fmt::Display for EnergyScope {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -6,13 +6,14 @@
 
 use std::time::Instant;
 
-use antnav_planners::{IterationSnapshot, PlanObserver, PlanRequest};
+use antnav_planners::{IterationSnapshot, PlanObserver};
 use rayon::prelude::*;
 
 use super::SuiteError;
 use super::file::ScenarioKind;
 use super::prepare::{Job, Prepared};
 use super::results::{ResultsSet, Row, ScenarioMeta};
+use crate::query::{PlanQuery, PlanRun};
 use crate::{NoopRunObserver, RunSpec, run};
 
 /// Shard `k` of `n` (1-based): job `i` belongs to shard `(i mod n) + 1`.
@@ -106,11 +107,19 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
                 row.error = Some("plan query without cells".into());
                 return row;
             };
-            let request = PlanRequest::new(&sc.grid, start, goal).with_diagonal(sc.def.diagonal);
+            let query = PlanQuery {
+                grid: &sc.grid,
+                start,
+                goal,
+                diagonal: sc.def.diagonal,
+                cancel: None,
+            };
             let mut curve = Curve(Vec::new());
-            let t0 = Instant::now();
-            let result = sc.planners[job.planner].plan(&request, job.seed, &mut curve);
-            row.compute_time_s = Some(t0.elapsed().as_secs_f64());
+            let PlanRun {
+                result,
+                compute_time_s,
+            } = query.plan(sc.planners[job.planner].as_ref(), job.seed, &mut curve);
+            row.compute_time_s = Some(compute_time_s);
             row.optimum_m = q.optimum_m;
             row.convergence_curve_m = curve.0;
             match result {
@@ -148,6 +157,7 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
             spec.seed = job.seed;
             spec.diagonal = sc.def.diagonal;
             spec.post = sc.def.post;
+            spec.calibrations = prepared.calibrations.clone();
             let recording = match (&prepared.record_dir, sc.def.record) {
                 (Some(dir), true) => {
                     let name = format!(

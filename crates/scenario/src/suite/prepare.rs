@@ -1,7 +1,6 @@
 //! Loading and checking everything a suite names before any job runs, and expanding its
 //! scenarios into jobs.
 
-use antnav_planners::{ParamError, RequestError};
 use std::path::Path;
 
 use antnav_grid::io::{matrix, movingai, ros};
@@ -9,14 +8,15 @@ use antnav_grid::numbering::coord_from_paper_number;
 use antnav_grid::{GridCoord, OccupancyGrid, inflate};
 use antnav_metrics::MetricsConfig;
 use antnav_planners as registry;
-use antnav_planners::{NoopObserver, PlanError, PlanRequest, Planner, check_endpoints};
+use antnav_planners::{ParamError, PlanError, Planner, check_endpoints};
 use antnav_robot::DiffDriveModel;
+use antnav_sim::SimConfig;
 use antnav_world::{Bounds, World};
-use nalgebra::Point2;
 
 use super::SuiteError;
 use super::file::{Endpoint, MapSource, ScenarioDef, ScenarioKind, SuiteFile};
-use crate::{EnergyBasis, PairsFile, RunSpec, calibrate_for_run};
+use crate::query::PlanQuery;
+use crate::{AccelLimits, Calibrations, EnergyScope, PairsFile, calibrate_robot};
 
 /// One start/goal query of a scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,6 +101,9 @@ pub struct Prepared {
     /// `<scenario>-<pair>-<planner>-run<k>.mcap`; `None`: nothing is recorded. The folder must
     /// exist. Rows carry the file's name relative to this folder's parent.
     pub record_dir: Option<std::path::PathBuf>,
+    /// The calibrations measured for the suite's robots, handed to every drive run: each robot
+    /// is calibrated once, however many runs drive it.
+    pub calibrations: Calibrations,
 }
 
 /// Reads a grid file by its extension: `.map` MovingAI, `.yaml`/`.yml` ROS map_server, `.toml`
@@ -163,21 +166,19 @@ fn inside(bounds: &Bounds, p: [f64; 2]) -> bool {
 }
 
 /// The energy-scored objective for `robot`: its calibrated constants at the run loop's default
-/// tracker speeds (what `antnav plan` scores with).
-fn objective_for(robot: &DiffDriveModel) -> Result<MetricsConfig, crate::ScenarioError> {
-    let floor = World {
-        name: "calibration".into(),
-        bounds: Bounds {
-            min_m: Point2::new(0.0, 0.0),
-            max_m: Point2::new(1.0, 1.0),
-        },
-        resolution_m: antnav_world::DEFAULT_RESOLUTION_M,
-        obstacles: Vec::new(),
-    };
-    let spec = RunSpec::new(floor, robot.clone(), [0.5, 0.5], [0.5, 0.5], "astar");
-    let (_, _, calibration) = calibrate_for_run(&spec)?;
+/// tracker speeds (what `antnav plan` scores with), measured once through `calibrations`.
+fn objective_for(
+    robot: &DiffDriveModel,
+    calibrations: &Calibrations,
+) -> Result<MetricsConfig, crate::ScenarioError> {
+    let calibrated = calibrate_robot(
+        robot,
+        &SimConfig::default(),
+        &AccelLimits::default(),
+        calibrations,
+    )?;
     Ok(MetricsConfig {
-        energy: Some(calibration.constants(EnergyBasis::default())),
+        energy: Some(calibrated.calibration.constants(EnergyScope::default())),
         ..MetricsConfig::default()
     })
 }
@@ -199,7 +200,7 @@ pub fn prepare(
     let file = suite.path.display().to_string();
     let mut scenarios = Vec::with_capacity(suite.scenarios.len());
     let mut jobs = Vec::new();
-    let mut calibrated: Vec<(Option<std::path::PathBuf>, MetricsConfig)> = Vec::new();
+    let calibrations = Calibrations::default();
     let mut skipped = Vec::new();
     for def in &suite.scenarios {
         if def.optional
@@ -266,22 +267,21 @@ pub fn prepare(
                 };
                 let start = cell(def.start, def.start_line, "start")?;
                 let goal = cell(def.goal, def.goal_line, "goal")?;
-                let request = PlanRequest::new(&grid, start, goal).with_diagonal(def.diagonal);
-                check_endpoints(&request).map_err(|e| {
-                    let (line, key) = match e {
-                        PlanError::Request(RequestError::GoalOccupied { .. })
-                        | PlanError::Request(RequestError::GoalOutOfBounds { .. }) => {
-                            (def.goal_line, "goal")
-                        }
+                let plan_query = PlanQuery {
+                    grid: &grid,
+                    start,
+                    goal,
+                    diagonal: def.diagonal,
+                    cancel: None,
+                };
+                check_endpoints(&plan_query.request()).map_err(|e| {
+                    let (line, key) = match &e {
+                        PlanError::Request(r) if r.is_about_goal() => (def.goal_line, "goal"),
                         _ => (def.start_line, "start"),
                     };
                     fail(line, key, e.to_string())
                 })?;
-                let optimum_m = registry::make_planner("dijkstra", &[])
-                    .map_err(|e| fail(def.planners_line, "planners", e.to_string()))?
-                    .plan(&request, 0, &mut NoopObserver)
-                    .ok()
-                    .map(|o| o.length_m);
+                let optimum_m = plan_query.optimum_m();
                 let query = Query {
                     pair: None,
                     start_cell: Some(start),
@@ -422,16 +422,8 @@ pub fn prepare(
                 .unwrap_or(false)
         });
         if needs_objective {
-            let objective = match calibrated.iter().find(|(r, _)| *r == def.robot) {
-                Some((_, o)) => *o,
-                None => {
-                    let o = objective_for(&prepared.robot)
-                        .map_err(|e| fail(def.robot_line, "robot", format!("calibration: {e}")))?;
-                    calibrated.push((def.robot.clone(), o));
-                    o
-                }
-            };
-            prepared.objective = objective;
+            prepared.objective = objective_for(&prepared.robot, &calibrations)
+                .map_err(|e| fail(def.robot_line, "robot", format!("calibration: {e}")))?;
         }
         for p in &def.planners {
             let planner = registry::make_planner_for(p, &def.overrides_for(p), &prepared.objective)
@@ -467,5 +459,6 @@ pub fn prepare(
         jobs,
         skipped,
         record_dir: None,
+        calibrations,
     })
 }

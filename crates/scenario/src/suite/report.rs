@@ -4,7 +4,8 @@
 
 use std::fmt::Write;
 
-use antnav_metrics::summary::{OPTIMUM_TOLERANCE, Spread};
+use antnav_metrics::summary::{RunSample, RunSummary, Spread};
+use antnav_planners::Convergence;
 
 use super::results::{ResultsSet, Row, ScenarioMeta};
 
@@ -12,67 +13,28 @@ fn f(v: Option<f64>, p: usize) -> String {
     v.map_or("–".to_string(), |v| format!("{v:.p$}"))
 }
 
-fn worst(values: &[f64]) -> Option<f64> {
-    values.iter().copied().reduce(f64::max)
-}
-
-/// Per-planner figures of a plan scenario (the paper's Tables 4, 6, 7, 9, 11).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanStats {
-    /// Planner.
-    pub planner: String,
-    /// Runs.
-    pub runs: usize,
-    /// Runs with a path.
-    pub successes: usize,
-    /// Length spread, m.
-    pub length_m: Option<Spread>,
-    /// Longest length, m.
-    pub worst_m: Option<f64>,
-    /// Runs at the optimum.
-    pub hits: Option<usize>,
-    /// Convergence iteration (first definition) spread.
-    pub convergence: Option<Spread>,
-    /// Turns of the best path (shortest; fewest turns among equals).
-    pub best_turns: Option<usize>,
-    /// Mean compute time, s.
-    pub mean_time_s: Option<f64>,
-}
-
-/// The figures of `planner` over `rows` (rows of one plan scenario).
-pub fn plan_stats(planner: &str, rows: &[&Row]) -> PlanStats {
-    let mine: Vec<&&Row> = rows.iter().filter(|r| r.planner == planner).collect();
-    let lengths: Vec<f64> = mine.iter().filter_map(|r| r.length_m).collect();
-    let conv: Vec<f64> = mine
+/// The paper's table columns of `planner` over `rows` (rows of one plan scenario), by the
+/// aggregation `antnav plan` uses ([`RunSummary::from_samples`]).
+pub fn plan_stats(planner: &str, rows: &[&Row]) -> RunSummary {
+    let samples: Vec<RunSample> = rows
         .iter()
-        .filter_map(|r| r.convergence_best_so_far.map(|c| c as f64))
+        .filter(|r| r.planner == planner)
+        .map(|r| RunSample {
+            length_m: r.length_m,
+            turns: r.turns,
+            convergence: r.iterations.map(|_| Convergence {
+                best_so_far_reached: r.convergence_best_so_far,
+                iteration_best_settled: r.convergence_settled,
+            }),
+            compute_time_s: r.compute_time_s.unwrap_or(0.0),
+            error: r.error.clone(),
+        })
         .collect();
-    let times: Vec<f64> = mine.iter().filter_map(|r| r.compute_time_s).collect();
-    let mut best: Option<(f64, usize)> = None;
-    for r in &mine {
-        if let (Some(l), Some(t)) = (r.length_m, r.turns)
-            && best.is_none_or(|(bl, bt)| l < bl || (l == bl && t < bt))
-        {
-            best = Some((l, t));
-        }
-    }
-    let optimum = mine.iter().find_map(|r| r.optimum_m);
-    PlanStats {
-        planner: planner.to_string(),
-        runs: mine.len(),
-        successes: lengths.len(),
-        length_m: Spread::of(&lengths),
-        worst_m: worst(&lengths),
-        hits: optimum.map(|o| {
-            lengths
-                .iter()
-                .filter(|&&l| (l - o).abs() <= OPTIMUM_TOLERANCE * o.abs().max(1.0))
-                .count()
-        }),
-        convergence: Spread::of(&conv),
-        best_turns: best.map(|(_, t)| t),
-        mean_time_s: Spread::of(&times).map(|s| s.mean),
-    }
+    let optimum = rows
+        .iter()
+        .filter(|r| r.planner == planner)
+        .find_map(|r| r.optimum_m);
+    RunSummary::from_samples(planner, &samples, optimum)
 }
 
 fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
@@ -96,7 +58,7 @@ fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
     );
     let _ = writeln!(
         out,
-        "| planner | best (m) | mean (m) | std (m) | worst (m) | hits of optimum | convergence best | convergence mean | turns | mean time (ms) | success |"
+        "| planner | best (m) | mean (m) | std (m) | worst (m) | hits of optimum | convergence best | convergence mean | turns | median time (ms) | success |"
     );
     let _ = writeln!(
         out,
@@ -112,19 +74,20 @@ fn plan_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
             f(l.map(|x| x.best), 3),
             f(l.map(|x| x.mean), 3),
             f(l.map(|x| x.std), 3),
-            f(s.worst_m, 3),
-            s.hits.map_or("–".into(), |h| format!("{h}/{}", s.runs)),
-            f(s.convergence.map(|c| c.best), 0),
-            f(s.convergence.map(|c| c.mean), 1),
-            s.best_turns.map_or("–".into(), |t| t.to_string()),
-            f(s.mean_time_s.map(|t| 1e3 * t), 2),
+            f(s.worst_length_m, 3),
+            s.optimum_hits
+                .map_or("–".into(), |h| format!("{h}/{}", s.runs)),
+            f(s.convergence_best_so_far.map(|c| c.best), 0),
+            f(s.convergence_best_so_far.map(|c| c.mean), 1),
+            s.best_path_turns.map_or("–".into(), |t| t.to_string()),
+            f(s.median_compute_time_s.map(|t| 1e3 * t), 2),
             s.successes,
             s.runs
         );
     }
     let _ = writeln!(
         out,
-        "\nConvergence: the first iteration at which the best-so-far length reaches its final value (colonies only); std is the sample deviation (n − 1); turns are those of the best path.\n"
+        "\nConvergence: the first iteration at which the best-so-far length reaches its final value (colonies only); std is the sample deviation (n − 1); turns are those of the best path; time is the median compute time per run (the runs of a suite share the machine's cores).\n"
     );
     if !meta.paper.is_empty() {
         paper_plan_table(out, meta, rows, optimum);
@@ -187,10 +150,10 @@ fn paper_plan_table(out: &mut String, meta: &ScenarioMeta, rows: &[&Row], optimu
             gap_pct(pr.best_m, meta.paper_optimum_m),
             gap_pct(s.length_m.map(|l| l.best), optimum),
             pc,
-            f(s.convergence.map(|c| c.best), 0),
-            f(s.convergence.map(|c| c.mean), 1),
+            f(s.convergence_best_so_far.map(|c| c.best), 0),
+            f(s.convergence_best_so_far.map(|c| c.mean), 1),
             f(pr.turns, 0),
-            s.best_turns.map_or("–".into(), |t| t.to_string())
+            s.best_path_turns.map_or("–".into(), |t| t.to_string())
         );
     }
     let _ = writeln!(out);
@@ -208,11 +171,11 @@ fn paper_plan_table(out: &mut String, meta: &ScenarioMeta, rows: &[&Row], optimu
             gap_pct(pr.best_m, meta.paper_optimum_m),
             gap_pct(s.length_m.map(|l| l.mean), optimum),
             gap_pct(pr.mean_m, meta.paper_optimum_m),
-            s.hits.unwrap_or(0),
+            s.optimum_hits.unwrap_or(0),
             s.runs,
-            f(s.convergence.map(|c| c.mean), 1),
+            f(s.convergence_best_so_far.map(|c| c.mean), 1),
             f(pr.convergence_mean.or(pr.convergence), 1),
-            s.best_turns.map_or("–".into(), |t| t.to_string()),
+            s.best_path_turns.map_or("–".into(), |t| t.to_string()),
             f(pr.turns, 0)
         );
     }
