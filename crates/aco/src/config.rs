@@ -7,9 +7,7 @@
 
 use antnav_grid::OccupancyGrid;
 use antnav_metrics::MetricsConfig;
-use antnav_params::ParamError;
 
-use super::parameters::PARAMETERS;
 use super::variants::VariantConfig;
 
 /// The baseline heuristic of Eq. 3, used when the multi-objective heuristic (Sec. 4.4) is off.
@@ -562,105 +560,12 @@ impl AcoConfig {
         }
         Some(c)
     }
-
-    /// Every parameter name [`AcoConfig::set`] accepts, the variants' options last (the rows
-    /// of [`PARAMETERS`]).
-    pub fn parameter_names() -> Vec<&'static str> {
-        PARAMETERS.names()
-    }
-
-    /// Sets the parameter `key` (as the CLI spells it) from text, through [`PARAMETERS`]; an
-    /// unknown key lists the known ones.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
-        PARAMETERS.set(self, key, value)
-    }
-
-    /// This configuration with every `(key, value)` applied in order, then validated.
-    pub fn with_overrides(mut self, overrides: &[(String, String)]) -> Result<Self, ParamError> {
-        PARAMETERS.apply(&mut self, overrides)?;
-        self.validate()?;
-        Ok(self)
-    }
-
-    /// Rejects parameters the equations cannot take, naming the parameter as the CLI spells
-    /// it: M = 0, K = 0, ρ outside (0, 1) (and ρ(k) of Eq. 14 reaching 1), negative or
-    /// non-finite α, β, weights, Q ≤ 0, τ_initial ≤ 0, δ1 + δ2 ≠ 1, NaN anywhere.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        PARAMETERS.check(self)?;
-        if (self.delta1 + self.delta2 - 1.0).abs() > 1e-9 {
-            return Err(invalid(
-                "delta2",
-                format!(
-                    "delta1 + delta2 = {} + {} must be 1 (Eq. 12)",
-                    self.delta1, self.delta2
-                ),
-            ));
-        }
-        if self.dynamic_update {
-            // ρ(k) of Eq. 14 peaks just below ρ (1 + until).
-            let peak = self.rho * (1.0 + self.dynamic_until);
-            if peak >= 1.0 {
-                return Err(invalid(
-                    "rho",
-                    format!(
-                        "with dynamic-update, ρ(k) = ρ (1 + k/K) reaches {peak} ≥ 1 before {}K (Eq. 14)",
-                        self.dynamic_until
-                    ),
-                ));
-            }
-        }
-        if self.objective_ranking {
-            let w = &self.objective.weights;
-            if w.h_length + w.h_safety + w.h_energy <= 0.0 {
-                return Err(invalid(
-                    "h-length",
-                    "objective-ranking needs at least one positive weight".into(),
-                ));
-            }
-            self.objective.energy_constants()?;
-            self.objective.safety.validate()?;
-        }
-        self.variant.validate()?;
-        self.validate_variant_combinations()
-    }
-
-    /// Rejects combinations of a variant's rule with the IEACO rule it replaces.
-    fn validate_variant_combinations(&self) -> Result<(), ParamError> {
-        let v = &self.variant;
-        if v.q0_rule != super::variants::Q0Rule::Off && self.epsilon_greedy {
-            return Err(invalid(
-                "q0-rule",
-                "a q0 rule replaces the ε-greedy rule of Eq. 8; turn epsilon-greedy off".into(),
-            ));
-        }
-        if v.line_pheromone && self.nonuniform_pheromone {
-            return Err(invalid(
-                "line-pheromone",
-                "MAACO's initial pheromone replaces Eq. 6; turn nonuniform-pheromone off".into(),
-            ));
-        }
-        if v.maaco_heuristic && self.multi_objective_heuristic {
-            return Err(invalid(
-                "maaco-heuristic",
-                "MAACO's heuristic replaces Eq. 12; turn multi-objective-heuristic off".into(),
-            ));
-        }
-        if v.path_index && self.objective_ranking {
-            return Err(invalid(
-                "path-index",
-                "ants are ranked by J or by R (objective-ranking), not both".into(),
-            ));
-        }
-        Ok(())
-    }
-}
-
-fn invalid(name: &'static str, reason: String) -> ParamError {
-    ParamError { name, reason }
 }
 
 #[cfg(test)]
 mod tests {
+    use antnav_params::ParamError;
+
     use super::*;
 
     fn rejected(overrides: &[(&str, &str)]) -> &'static str {
