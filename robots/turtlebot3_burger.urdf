@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!--
   TurtleBot3 Burger for antnav, written for this project from published figures
-  (ROBOTIS TurtleBot3 e-manual and spec sheet; Dynamixel XL430-W250-T e-manual), collected in
-  the project's robot-facts notes. Not derived from the ROBOTIS description files.
+  (ROBOTIS TurtleBot3 e-manual and spec sheet, the dimensions and masses ROBOTIS publishes for
+  the Burger; Dynamixel XL430-W250-T e-manual). Not derived from the ROBOTIS description files.
 
   Frames: base_footprint on the ground, base_link 0.010 m above it; x forward, y left, z up.
   The wheel axle is at x = 0 in base_link, so base_link's planar origin is the rotation centre.

@@ -1,4 +1,4 @@
-//! Benchmarks of the colony engine (`cargo bench -p antnav-plan --bench aco`).
+//! Benchmarks of the colony engine (`cargo bench -p antnav-aco --bench aco`).
 //!
 //! 1. Criterion: one full run (M = 50, K = 100, default parameters) of the presets `ieaco`,
 //!    `ieaco-asrank`, `ieaco-ls` and `ieaco-nav` (the recommended one: on these maps `ieaco-ls`
@@ -7,7 +7,7 @@
 //!    on the 30×30 map (`worlds/sim3_30x30.txt`, cell 1 → 900), no corner cutting, inside a
 //!    1-thread rayon pool (the targets: ≤ 5 ms and ≤ 15 ms median) and a 2-thread one; also
 //!    `ieaco-nav` with `stall-iterations = 40` (`ieaco-nav-stall40`), a speed option.
-//!    `cargo bench -p antnav-plan --bench aco -- 1thread` runs only the single-threaded ones.
+//!    `cargo bench -p antnav-aco --bench aco -- 1thread` runs only the single-threaded ones.
 //! 2. A report on three 512×512 MovingAI maps of `../shared/bench-data/movingai`
 //!    (random512-10-0, 8room_000, maze512-32-9): ten scenarios each from the longest buckets
 //!    (the last ten lines of the `.scen`), IEACO with M = 50, K = 100 and a step cap of

@@ -1,6 +1,6 @@
 //! The full ACO table: every preset × map × diagonal rule, 10 seeds each (release mode).
 //!
-//! `cargo bench -p antnav-plan --bench aco_table [-- FILTER...]` prints, for each unit-grid map
+//! `cargo bench -p antnav-aco --bench aco_table [-- FILTER...]` prints, for each unit-grid map
 //! of `worlds/` (start and goal from the header) and each 20×20 map of
 //! `../shared/bench-data/aco-maps` (cell 1 → 400), the Dijkstra optimum under both diagonal rules
 //! and one [`RunSummary`] row per preset. A FILTER word that is a preset's name (`aco`,

@@ -1,7 +1,7 @@
 //! One colony run traced iteration by iteration: how the ants' lengths move and whether the
-//! iteration-best path repeats (the figures of the README's account of the paper's IEACO).
+//! iteration-best path repeats (the figures of `docs/results.md#ieaco-and-the-papers-table-4`).
 //!
-//! `cargo run --release -p antnav-plan --example colony_trace -- MAP PRESET [RULE] [SEED]
+//! `cargo run --release -p antnav-aco --example colony_trace -- MAP PRESET [RULE] [SEED]
 //! [KEY=VALUE...]` with MAP a unit-grid 0/1 matrix (start and goal from its `# start-cell:` /
 //! `# goal-cell:` header, default cell 1 and the last cell), RULE `no-corner-cutting` (default)
 //! or `corner-cutting`, SEED 0 by default. Prints per iteration k: the iteration-best, mean and

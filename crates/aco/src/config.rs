@@ -23,10 +23,10 @@ pub enum BaseHeuristic {
     InverseGoalDistance,
 }
 
-/// What θ of Eq. 12 measures (a reading choice; see `paper-notes.md`).
+/// What θ of Eq. 12 measures (a reading choice; see `docs/paper-notes.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 ///
-/// The default is `heading-change`, chosen by the ablation `paper-notes.md` asks for: Table 4
+/// The default is `heading-change`, chosen by an ablation (`docs/paper-notes.md`, Eq. 12): Table 4
 /// has turns fall from ACO-3 to ACO-4 (6 → 3). With `heading-change` (and the default Eq. 13
 /// reading) they fall in 9 of the 16 map × rule cases of the `aco_table` bench, stay in 4 and
 /// rise in 3; with `s-j-t` they rose several-fold (16–26 turns, measured under the product reading
@@ -308,8 +308,8 @@ pub struct AcoConfig {
     /// cap). 0 (the default, and every preset's) is off: every run takes all `iterations`.
     /// A speed option: with `ieaco-nav`, 40 (chosen on the trap tuning maps and the tuning
     /// maps of `cargo xtask trapmaps --kind`) makes runs shorter but loses the optimum in some
-    /// seeds on maps where the colony finds it late (braided mazes); README.md has the
-    /// figures.
+    /// seeds on maps where the colony finds it late (braided mazes);
+    /// `docs/colonies.md#the-stall-iterations-stop` has the figures.
     pub stall_iterations: usize,
     /// The rules of the variants the paper compares with (IAACO, IACO, MAACO, HGA-ACO), each
     /// its own option; all off except in those presets (see [`super::variants`]).
@@ -381,13 +381,14 @@ impl AcoConfig {
     /// `ieaco-nav`'s `coarse-max-cells`, 64 × 64: maps up to the largest of the colony's own
     /// benchmarks (the trap maps) stay with the colony itself, and on the MovingAI maps the
     /// value was chosen on (none of them in a reported figure) smaller lattices planned faster
-    /// at no cost in length; README.md ("The recommended colony on large maps") has the sweep.
+    /// at no cost in length; `docs/colonies.md#coarse-to-fine-on-large-maps` has the sweep.
     pub const NAV_COARSE_MAX_CELLS: usize = 64 * 64;
 
     /// `ieaco-nav`'s `local-search-window`, 16 moves (`ieaco-ls` has 8): the smallest of 8, 16
     /// and 32 that kept every tuning case, on the trap tuning maps and on tuning maps of three
     /// other kinds (`cargo xtask trapmaps --kind random|maze|rooms --seeds 600..624`), where 8
-    /// missed two braided mazes; README.md has the figures on the maps judged afterwards.
+    /// missed two braided mazes; `docs/colonies.md#the-local-search-window` has the figures on
+    /// the maps judged afterwards.
     pub const NAV_LOCAL_SEARCH_WINDOW: usize = 16;
 
     /// `aco`: the traditional ACO of Eq. 2–5 (roulette, Ant System update), Table 3's
@@ -457,7 +458,8 @@ impl AcoConfig {
     /// Eq. 13. With the paper's all-ant deposit the ε-greedy colony settles on its first
     /// trap-bound path; these three are what the `aco_table` bench found to lift IEACO
     /// towards the optimum. They were picked on the maps of that bench (about forty variants
-    /// measured) and then checked on five maps drawn afterwards; README.md has the figures.
+    /// measured) and then checked on five maps drawn afterwards; `docs/colonies.md#ieaco-asrank`
+    /// has the figures.
     ///
     /// `ieaco-ls` is `ieaco-asrank` with the local search of the `local_search` module on every
     /// ant's path (`local-search-window = 8`, the ACO + local search hybrid of Dorigo & Stützle
@@ -523,7 +525,7 @@ impl AcoConfig {
     ///   q0 = δ0 = 0.15 fixed, ρ = 0.2 fixed (Table 5 prints no ρ for IACO; ACO's 0.2 is
     ///   **guessed**).
     /// - `maaco` (Wu et al. 2023; paper Table 10): α = 1, β = 7, Q = 1, ρ = 0.3 (Table 10;
-    ///   `comparators.md` quotes Q = 2.5, ρ = 0.2 from the source, Table 10 wins here);
+    ///   `docs/comparators.md` quotes Q = 2.5, ρ = 0.2 from the source, Table 10 wins here);
     ///   initial pheromone along the S–T line; three candidates closest to the goal
     ///   direction; the adaptive heuristic with turning cost (w_hmax = 0.9, w_hmin = 0.2,
     ///   a = 1); piecewise q0 with q0_init = 0.5; max–min bounds by Eq. 17 (**guessed**: the

@@ -22,7 +22,7 @@
 //!   initial field along the start-target line) and [`genetic`] (HGA-ACO's genetic step).
 //! - `parameters`: every `--set` key, declared once ([`PARAMETERS`]).
 //!
-//! Equation readings follow `shared/docs/paper-notes.md`; where it marks a reading as a choice,
+//! Equation readings follow `docs/paper-notes.md`; where it marks a reading as a choice,
 //! the choice is an option of [`AcoConfig`] with a documented default.
 
 pub mod config;

@@ -1,7 +1,7 @@
 //! The paper's per-iteration schedules and closed-form terms, as pure functions of the
 //! iteration `k` (0..=K): Eq. 7, 9, 10, 11, 13, 14, 15 and 17.
 //!
-//! Every formula is read as `shared/docs/paper-notes.md` says; the reading is repeated on each
+//! Every formula is read as `docs/paper-notes.md` says; the reading is repeated on each
 //! function. They are kept free of any engine state so that unit tests can pin their values.
 
 /// `D` of Eq. 7: `exp(−d_iT / d_ST)` with both distances clamped to at least one cell

@@ -8,7 +8,7 @@
 //!   (ξ), `q0-rule = decay` (q0(k)), `rho-rule = path-index` (ρ = κ L_SG / J_best),
 //!   `best-worst` (reward/penalty), `path-index` (J = K_L L + K_S S + K_E E), `tau-floor`.
 //! - **IACO** (paper Table 5): IAACO with its adaptive switches off (no ε(k) decay, fixed ρ,
-//!   fixed q0), as `comparators.md` reads the table.
+//!   fixed q0), as `docs/comparators.md` reads the table.
 //! - **MAACO**: Wu, Huang, Cui et al., "Modified adaptive ant colony optimization algorithm
 //!   and its application for solving path planning of mobile robot", *Expert Systems with
 //!   Applications* 215 (2023) 119410. Options `line-pheromone`, `candidate-limit`,

@@ -1,7 +1,7 @@
 //! Our unit-grid maps in `worlds/`: each header's start and goal cells (Eq. 1 numbering) and
 //! its Dijkstra optimum under both diagonal rules are re-computed, so they cannot drift; the
 //! trap map catches a greedy walk; and a cheap slice of the acceptance table (the full table,
-//! every preset × map × rule × 10 seeds, is `cargo bench -p antnav-plan --bench aco_table`).
+//! every preset × map × rule × 10 seeds, is `cargo bench -p antnav-aco --bench aco_table`).
 
 // Test helpers fail the test on bad fixtures.
 #![allow(clippy::unwrap_used)]

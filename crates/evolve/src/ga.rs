@@ -1,5 +1,5 @@
 //! A genetic algorithm over grid paths (registry name `ga`), the GA of the paper's Tables 9
-//! and 11 in the standard grid formulation of `shared/docs/comparators.md`. The paper prints no
+//! and 11 in the standard grid formulation of `docs/comparators.md`. The paper prints no
 //! GA parameters; the population and generation count are the ACO runs' (50 x 100).
 //!
 //! **Individuals** are grid paths from start to goal (8-adjacent cells, no cell twice).

@@ -1,7 +1,7 @@
 //! Population planners over grid paths, the paper's non-colony comparators of Tables 9 and 11:
 //! a genetic algorithm ([`ga`], registry name `ga`) and particle swarm optimisation ([`pso`],
 //! `pso`). The paper gives neither's parameters; both follow the standard grid formulations of
-//! `shared/docs/comparators.md`, with the ACO runs' population and iteration counts (50 x 100),
+//! `docs/comparators.md`, with the ACO runs' population and iteration counts (50 x 100),
 //! and every detail the description leaves open is named in the doc comment where it is chosen.
 //!
 //! Shared here: the RNG streams, the randomised feasible walk, loop removal and the

@@ -1,5 +1,5 @@
 //! Particle swarm optimisation over waypoints (registry name `pso`), the PSO of the paper's
-//! Table 9 in the standard grid formulation of `shared/docs/comparators.md`. The paper prints
+//! Table 9 in the standard grid formulation of `docs/comparators.md`. The paper prints
 //! no PSO parameters; the swarm size and iteration count are the ACO runs' (50 x 100), the
 //! inertia and acceleration coefficients are Clerc & Kennedy's constriction values (2002;
 //! w = 0.7298, c1 = c2 = 1.49618), a common default (guessed).

@@ -4,7 +4,7 @@
 //! Eq. 1 of Li, Wei & Wu (2025) numbers cells n = 1..Mx·My from the top-left, left to right, then
 //! top to bottom; the centre of cell n is x = ((n−1) mod Mx) + 0.5, y = My − ceil(n/Mx) + 0.5 with
 //! the origin at the bottom-left (the printed `mod(n, Mx) − 0.5` is wrong for the last column; see
-//! `paper-notes.md`).
+//! `docs/paper-notes.md`).
 
 use crate::{GridCoord, GridError};
 

@@ -8,7 +8,7 @@
 //! are counted at the vertices; the points `p_i` of the safety index (Eq. 20–23) are the cells
 //! the path passes through ([`antnav_grid::path::traced_cells`]: a grid path's own cells), so an
 //! any-angle path and a grid path are scored on the same footing.
-//! How each garbled equation is read is in `shared/docs/paper-notes.md`; the choices made here
+//! How each garbled equation is read is in `docs/paper-notes.md`; the choices made here
 //! are stated on each item.
 
 pub mod summary;
@@ -41,7 +41,7 @@ impl Default for SafetyParams {
 }
 
 impl SafetyParams {
-    /// The metric-world default of `paper-notes.md`: `R_s` = robot radius + one cell.
+    /// The metric-world default of `docs/paper-notes.md`: `R_s` = robot radius + one cell.
     pub fn for_robot(robot_radius_m: f64, resolution_m: f64) -> Self {
         Self {
             safety_radius_m: robot_radius_m + resolution_m,

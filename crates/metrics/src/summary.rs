@@ -68,7 +68,7 @@ pub struct RunSummary {
     /// The longest path of the successful runs, m.
     pub worst_length_m: Option<f64>,
     /// Convergence iteration over the runs that have one, by the first definition of
-    /// `paper-notes.md`: the first iteration at which the best-so-far length reaches its final
+    /// `docs/paper-notes.md`: the first iteration at which the best-so-far length reaches its final
     /// value. This is the column the tables show.
     pub convergence_best_so_far: Option<Spread>,
     /// Convergence iteration by the second definition: the iteration from which the

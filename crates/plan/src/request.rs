@@ -195,7 +195,7 @@ pub struct IterationStats {
     pub success_rate: f64,
 }
 
-/// The two convergence iterations of `paper-notes.md` (the paper does not define the term).
+/// The two convergence iterations of `docs/paper-notes.md` (the paper does not define the term).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Convergence {
     /// The first iteration at which the best-so-far length reaches its final value.

@@ -1,4 +1,4 @@
-//! The comparison table of every planner: `cargo run --release -p antnav-plan --example compare`.
+//! The comparison table of every planner: `cargo run --release -p antnav-planners --example compare`.
 //!
 //! Runs every name of [`registry::planner_names`] (exact searches, the colony presets, the
 //! variants the paper compares with and whatever planner the registry gains later) with

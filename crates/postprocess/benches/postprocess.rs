@@ -1,4 +1,4 @@
-//! Path post-processing on A*'s paths (`cargo bench -p antnav-plan --bench postprocess`).
+//! Path post-processing on A*'s paths (`cargo bench -p antnav-postprocess --bench postprocess`).
 //!
 //! 1. A report, one row per map and mode (off, shortcut, smooth with the default Nav2
 //!    parameters), no corner cutting: length, turns, total heading change and minimum clearance
@@ -27,7 +27,7 @@ use antnav_plan::{AStar, NoopObserver, PlanRequest, Planner};
 use antnav_postprocess::{PostProcess, SmoothParams, post_process};
 use criterion::Criterion;
 
-/// TurtleBot3 Burger radius used by its firmware, m (`robot-facts.md`).
+/// TurtleBot3 Burger radius used by its firmware, m (the ROBOTIS TurtleBot3 firmware's robot radius).
 const ROBOT_RADIUS_M: f64 = 0.105;
 const RULE: DiagonalRule = DiagonalRule::NoCornerCutting;
 

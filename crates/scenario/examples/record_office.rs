@@ -1,6 +1,6 @@
 //! Records a run in the office world to MCAP and Rerun files and reports their sizes and costs.
 //!
-//! The colony is the real IEACO planner (`antnav-plan`) on the rasterised, inflated office map;
+//! The colony is the real IEACO planner (`antnav-aco`, through `antnav-planners`) on the rasterised, inflated office map;
 //! the drive is a kinematic stand-in for the simulator (the real run loop lives elsewhere): the
 //! robot follows the planned path at a cruise speed with physics-rate (200 Hz) samples whose
 //! wheel speeds, torques, currents and powers vary smoothly, so the recorded numbers have the

@@ -6,7 +6,7 @@ use antnav_grid::reach::is_reachable;
 use antnav_grid::{CellState, DiagonalRule, OccupancyGrid};
 use antnav_world::{Contact, Shape, World, rasterise_with};
 
-/// Burger robot radius used by the ROBOTIS firmware, m (../shared/docs/robot-facts.md).
+/// Burger robot radius used by the ROBOTIS firmware, m (the ROBOTIS TurtleBot3 firmware's robot radius).
 const BURGER_RADIUS_M: f64 = 0.105;
 
 fn worlds_dir() -> PathBuf {

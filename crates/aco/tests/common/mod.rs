@@ -1,11 +1,12 @@
-//! Fixtures shared by the planner crate's tests and benchmarks.
+//! Fixtures shared by the colony's tests and benchmarks (and the registry's compare example).
 
 use antnav_metrics::{MetricsConfig, RobotEnergyConstants};
 
 /// The energy constants `ieaco-r` ran with before robot constants left the planner crate: the
 /// Burger's XL430 torque–current and torque–speed lines at an assumed 0.0125 N·m cruise torque
-/// (robot-facts.md). A fixture, so the colony's pinned outcomes stay comparable; driven runs
-/// use constants calibrated on the simulated robot instead.
+/// (from the XL430-W250-T e-manual's 11.1 V figures: 1.4 N·m and 1.3 A at stall, 57 rpm no
+/// load, 52 mA standby). A fixture, so the colony's pinned outcomes stay comparable; driven
+/// runs use constants calibrated on the simulated robot instead.
 pub fn pinned_energy_constants() -> RobotEnergyConstants {
     let torque_nm = 0.0125;
     let current_a = 2.0 * (0.052 + 1.25 / 1.4 * torque_nm);
