@@ -706,8 +706,9 @@ impl Sim {
         let angular_acceleration = torque / self.model.yaw_inertia_about_com_kg_m2;
         let b = &mut self.body;
         b.com_m += b.com_velocity_m_s * dt + acceleration * position_weight;
-        b.yaw_rad =
-            wrap_angle(b.yaw_rad + b.yaw_rate_rad_s * dt + angular_acceleration * position_weight);
+        b.yaw_rad = antnav_math::wrap_angle_rad(
+            b.yaw_rad + b.yaw_rate_rad_s * dt + angular_acceleration * position_weight,
+        );
         b.com_velocity_m_s += acceleration * dt;
         b.yaw_rate_rad_s += angular_acceleration * dt;
         self.rapier_current = false;
@@ -756,16 +757,6 @@ impl Sim {
         }
         contacts.sort_by_key(|c| c.obstacle_index);
         contacts
-    }
-}
-
-/// An angle wrapped to (−π, π].
-fn wrap_angle(angle_rad: f64) -> f64 {
-    let wrapped = angle_rad.rem_euclid(std::f64::consts::TAU);
-    if wrapped > std::f64::consts::PI {
-        wrapped - std::f64::consts::TAU
-    } else {
-        wrapped
     }
 }
 

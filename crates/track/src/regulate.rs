@@ -203,10 +203,3 @@ pub fn limit_along_arc(
         angular_radps,
     }
 }
-
-/// `angle_rad` wrapped to (−π, π].
-pub fn normalize_angle_rad(angle_rad: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let wrapped = angle_rad.rem_euclid(TAU);
-    if wrapped > PI { wrapped - TAU } else { wrapped }
-}

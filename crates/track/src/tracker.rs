@@ -6,8 +6,7 @@ use nalgebra::{Isometry2, Point2};
 use crate::collision::{ArcCheck, CollisionChecker, first_collision_on_arc};
 use crate::regulate::{
     approach_velocity_scaling, curvature_per_m, limit_acceleration, limit_along_arc,
-    normalize_angle_rad, regulated_linear_vel_mps, rotate_to_heading_angular_vel_radps,
-    velocity_scaled_lookahead_m,
+    regulated_linear_vel_mps, rotate_to_heading_angular_vel_radps, velocity_scaled_lookahead_m,
 };
 use crate::{RobotLimits, TrackError, TrackPath, TrackerParams, VelocityCommand};
 
@@ -283,7 +282,9 @@ impl Tracker {
         } else {
             within_xy
         };
-        let yaw_error_rad = goal.yaw_rad.map(|g| normalize_angle_rad(g - yaw_rad));
+        let yaw_error_rad = goal
+            .yaw_rad
+            .map(|g| antnav_math::wrap_angle_rad(g - yaw_rad));
         if xy_reached && yaw_error_rad.is_none_or(|e| e.abs() <= self.params.yaw_goal_tolerance) {
             self.goal_reached = true;
         }

@@ -4,8 +4,7 @@ use antnav_track::collision::{ArcCheck, first_collision_on_arc, pose_along_arc};
 use antnav_track::regulate::{
     approach_velocity_constraint_mps, approach_velocity_scaling, curvature_constraint_mps,
     curvature_per_m, limit_acceleration, limit_along_arc, max_stopping_angular_vel_radps,
-    normalize_angle_rad, regulated_linear_vel_mps, rotate_to_heading_angular_vel_radps,
-    velocity_scaled_lookahead_m,
+    regulated_linear_vel_mps, rotate_to_heading_angular_vel_radps, velocity_scaled_lookahead_m,
 };
 use antnav_track::{Isometry2, NoObstacles, Point2, VelocityCommand};
 use nalgebra::Vector2;
@@ -166,14 +165,6 @@ fn acceleration_limits_keep_the_arc_when_they_can() {
         close(cmd.angular_radps, 0.1) && close(cmd.linear_mps, 0.2),
         "{cmd:?}"
     );
-}
-
-#[test]
-fn angles_wrap_to_minus_pi_exclusive_pi_inclusive() {
-    use std::f64::consts::PI;
-    assert!(close(normalize_angle_rad(1.5 * PI), -0.5 * PI));
-    assert!(close(normalize_angle_rad(-PI), PI));
-    assert!(close(normalize_angle_rad(0.3), 0.3));
 }
 
 #[test]
