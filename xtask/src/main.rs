@@ -3,7 +3,8 @@
 //! Subcommands:
 //! - `movingai [DIR]`: `antnav movingai` on every `.scen` in DIR (default
 //!   `../shared/bench-data/movingai`); fails unless every scenario matches its optimal length.
-//! - `bench`: the criterion benchmarks of every crate that has them.
+//! - `bench [CRATE...]`: the criterion benchmarks of the planners (exact, colony,
+//!   post-processing), the rasteriser and the simulator, or of the crates named.
 //! - `suite [NAME|PATH] [--runs N] [--jobs N] [--shard k/n] [--record]`: `antnav suite` on
 //!   `scenarios/NAME.toml` (default `default`), output under `target/antnav/<suite>/` (a shard
 //!   under `target/antnav/<suite>/shard-k-of-n/`).
@@ -15,6 +16,8 @@
 //! - `fuzz [--inputs N] [--seed S] [--reader NAME,...]`: the seeded fuzzing of every file reader
 //!   (`crates/fuzz`, release build), 100,000 inputs per reader by default; fails on any panic,
 //!   slow input or input over the memory bound, and saves those under `target/fuzz-failures/`.
+//! - `tour [FILE]`: every `antnav` command of `docs/tour.md` run with the release binary (must
+//!   exit 0), every `cargo` command checked against the workspace ([`tour`]).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -22,6 +25,7 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 
 mod mapkinds;
+mod tour;
 mod trapmaps;
 
 /// One usage line per subcommand, its name first, printed by `cargo xtask --help` (all) and
@@ -33,6 +37,7 @@ const USAGE: &[&str] = &[
     "merge DIR... [--out DIR]",
     "trapmaps [--out DIR] [--seeds A..B] [--kind trap|random|maze|rooms]",
     "fuzz [--inputs N] [--seed S] [--reader NAME,...]",
+    "tour [FILE]",
 ];
 
 /// The subcommand a usage line is for.
@@ -78,6 +83,7 @@ fn main() -> Result<()> {
         Some("merge") => merge(&args[1..]),
         Some("trapmaps") => trapmaps::trapmaps(&project_root(), &args[1..]),
         Some("fuzz") => fuzz(&args[1..]),
+        Some("tour") => tour::tour(&project_root(), release_binary, &args[1..]),
         Some(other) => {
             bail!("unknown xtask `{other}`\n{}", usage(None))
         }
@@ -185,7 +191,16 @@ fn movingai(dir: Option<PathBuf>) -> Result<()> {
 }
 
 fn bench(crates: &[String]) -> Result<()> {
-    let default = ["antnav-plan", "antnav-world", "antnav-sim"].map(String::from);
+    // The benchmarks of the planners (exact, colony, post-processing), the rasteriser and the
+    // simulator; `antnav-scenario`'s (every registered planner, a whole office run) on request.
+    let default = [
+        "antnav-plan",
+        "antnav-aco",
+        "antnav-postprocess",
+        "antnav-world",
+        "antnav-sim",
+    ]
+    .map(String::from);
     let crates = if crates.is_empty() {
         &default[..]
     } else {

@@ -315,7 +315,7 @@ pub struct AcoConfig {
     /// its own option; all off except in those presets (see [`super::variants`]).
     pub variant: VariantConfig,
     /// `coarse`, `coarse-max-cells`: the coarse-to-fine colony on large maps (not the paper's;
-    /// see the `coarse` module). Off in every preset.
+    /// see the `coarse` module). Off in every preset but `ieaco-nav`.
     pub coarse: CoarseConfig,
 }
 
@@ -455,11 +455,12 @@ impl AcoConfig {
     /// `deposit = rank` (AS_rank, Bullnheimer, Hartl & Strauss 1999, w = 6) instead of every
     /// ant's deposit, `mmas-restart = branching` (the MMAS reinitialisation on stagnation of
     /// Stützle & Hoos 2000) and `delta-rule = fixed` (Table 5's δ1 = 0.1, δ2 = 0.9) instead of
-    /// Eq. 13. With the paper's all-ant deposit the ε-greedy colony settles on its first
-    /// trap-bound path; these three are what the `aco_table` bench found to lift IEACO
-    /// towards the optimum. They were picked on the maps of that bench (about forty variants
-    /// measured) and then checked on five maps drawn afterwards; `docs/colonies.md#ieaco-asrank`
-    /// has the figures.
+    /// Eq. 13. With the paper's all-ant deposit every ant reinforces the heuristic's trap
+    /// routes and the pheromone is too weak to pull ants off them
+    /// (`docs/results.md#ieaco-and-the-papers-table-4`); these three are what the `aco_table`
+    /// bench found to lift IEACO towards the optimum. They were picked on the maps of that
+    /// bench (about forty variants measured) and then checked on five maps drawn afterwards;
+    /// `docs/colonies.md#ieaco-asrank` has the figures.
     ///
     /// `ieaco-ls` is `ieaco-asrank` with the local search of the `local_search` module on every
     /// ant's path (`local-search-window = 8`, the ACO + local search hybrid of Dorigo & Stützle
