@@ -2,8 +2,8 @@
 //!
 //! Every field carries the equation it feeds and the paper's value. Parameters are overridden
 //! by name with [`AcoConfig::set`] / [`AcoConfig::with_overrides`]; the names are those of the
-//! command line and the scenario files (kebab-case, listed in [`AcoConfig::PARAMETER_NAMES`];
-//! the variants' options of [`super::variants`] in [`AcoConfig::all_parameter_names`]).
+//! command line and the scenario files (kebab-case), declared once in the table of
+//! `parameters` module ([`crate::PARAMETERS`]) with the variants' options of [`super::variants`] last.
 
 use antnav_grid::OccupancyGrid;
 use antnav_metrics::MetricsConfig;

@@ -1,8 +1,8 @@
 //! HGA-ACO's genetic step on each iteration's ant paths ("improved hybrid genetic algorithm –
 //! ant colony optimization", *Computational Intelligence and Neuroscience* 2021, article
 //! 8025730; only its abstract is public, so the operators are **Guessed**, see
-//! [`genetic_step`]): fitness, crossover at a shared cell and mutation by re-routing a segment,
-//! on paths as cell indices of the colony's [`Topology`]. The options are in
+//! `genetic_step`): fitness, crossover at a shared cell and mutation by re-routing a segment,
+//! on paths as cell indices of the colony's topology. The options are in
 //! [`crate::variants`].
 
 use antnav_grid::path::remove_loops;

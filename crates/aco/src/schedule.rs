@@ -68,7 +68,7 @@ pub fn delta2_exponent_from_factor(factor: f64, d_st_cells: f64, d_jt_cells: f64
 }
 
 /// Eq. 14, as printed: `ρ(k) = ρ (1 + k/K)` for `k < until·K` (the paper's `until` = 0.8),
-/// else ρ. [`antnav_aco::AcoConfig::validate`] keeps `ρ (1 + until) < 1`.
+/// else ρ. [`crate::AcoConfig::validate`] keeps `ρ (1 + until) < 1`.
 pub fn rho_at(rho: f64, k: f64, big_k: f64, until: f64) -> f64 {
     if k < until * big_k {
         rho * (1.0 + k / big_k)
@@ -129,7 +129,7 @@ pub fn start_target_turn_angle(s: [f64; 2], j: [f64; 2], t: [f64; 2]) -> f64 {
 
 /// IAACO's heuristic decay (Miao et al. 2021): `ε(k) = exp(−2 (k/K)²)`, 1 at k = 0 and
 /// e^−2 ≈ 0.135 at k = K. The engine reads it as the factor of β (see
-/// [`antnav_aco::VariantConfig::heuristic_decay`]).
+/// [`crate::VariantConfig::heuristic_decay`]).
 pub fn heuristic_decay(k: f64, big_k: f64) -> f64 {
     let u = k / big_k;
     (-2.0 * u * u).exp()

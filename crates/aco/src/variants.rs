@@ -84,7 +84,7 @@ pub struct VariantConfig {
     /// 0 is none). Applied with or without the MMAS bounds of Eq. 17 (the larger lower bound
     /// wins).
     pub tau_floor: f64,
-    /// `path-index`: rank ants by IAACO's `J = K_L L + K_S S + K_E E` ([`path_index`])
+    /// `path-index`: rank ants by IAACO's `J = K_L L + K_S S + K_E E` ([`crate::ranking::path_index`])
     /// instead of by length; ants still deposit `Q/L` under `deposit = all`.
     pub path_index: bool,
     /// `k-length`: K_L (Table 5: 0.7).
@@ -94,11 +94,11 @@ pub struct VariantConfig {
     /// `k-energy`: K_E (Table 5: 0.2).
     pub k_energy: f64,
     /// `line-pheromone`: MAACO's non-uniform initial pheromone
-    /// `τ_i0 = d_ST / (d_Si + d_iT) · τ_initial` ([`line_pheromone`]); edge i → j starts at
+    /// `τ_i0 = d_ST / (d_Si + d_iT) · τ_initial` (the `pheromone` module); edge i → j starts at
     /// the value of j, as under Eq. 6. Excludes `nonuniform-pheromone`.
     pub line_pheromone: bool,
     /// `candidate-limit`: MAACO's candidate set, the `n` allowed moves closest to the goal
-    /// direction (Wu et al.: 3); 0 keeps every allowed move ([`limit_candidates`]).
+    /// direction (Wu et al.: 3); 0 keeps every allowed move ([`crate::transition::limit_candidates`]).
     pub candidate_limit: usize,
     /// `maaco-heuristic`: MAACO's adaptive heuristic
     /// `η = 1 / (g d_Sj + h d_jT + a c_j)` with h of [`super::schedule::maaco_goal_weight`],
@@ -113,7 +113,7 @@ pub struct VariantConfig {
     pub turn_cost_weight: f64,
     /// `tie-break-turns`: MAACO's comparison of paths, by length and then by turns.
     pub tie_break_turns: bool,
-    /// `genetic`: HGA-ACO's genetic operators on the iteration's ant paths ([`genetic_step`]).
+    /// `genetic`: HGA-ACO's genetic operators on the iteration's ant paths ([`crate::genetic`]).
     pub genetic: bool,
     /// `crossover-rate`: Pc (Table 10: 0.8).
     pub crossover_rate: f64,

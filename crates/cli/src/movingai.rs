@@ -62,7 +62,7 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
     let progress = crate::progress::bar(
         scenarios.len() as u64,
         "scenarios",
-        scenarios.len() > 2000 || !registry::parameter_names(&args.planner)?.is_empty(),
+        scenarios.len() > 2000 || registry::planner(&args.planner)?.seeded,
     );
     for (i, s) in scenarios.iter().enumerate() {
         progress.inc(1);

@@ -4,7 +4,7 @@
 //!
 //! **Individuals** are grid paths from start to goal (8-adjacent cells, no cell twice).
 //! **Iteration 1** is the initial population: one randomised feasible walk per individual
-//! ([`super::random_walk`], stream `(0, i)`). **Each later iteration** breeds a new population
+//! (`random_walk`, stream `(0, i)`). **Each later iteration** breeds a new population
 //! from the last one, individual `i` from stream `(k, i)`:
 //! 1. elitism: the `elite` fittest individuals are copied unchanged (ties: lower index);
 //! 2. selection: two parents by tournaments of `tournament` individuals drawn uniformly with
@@ -19,7 +19,7 @@
 //!    draws; when none is free the child is left as it is; guessed): straight segments
 //!    `child[i] -> w -> child[j]`, traced as grid cells ([`antnav_grid::path::traced_cells`]).
 //!    The segments may cross occupied cells or cut corners: the child is then infeasible;
-//! 5. loops are cut ([`super::remove_loops`]) after crossover and mutation.
+//! 5. loops are cut ([`antnav_grid::path::remove_loops`]) after crossover and mutation.
 //!
 //! **Fitness** (lower is better): length in cells plus a penalty of twice the map's cell count
 //! per illegal step (a step onto a non-free cell or against the diagonal rule), so every

@@ -11,7 +11,7 @@ pub struct Budget<'a> {
     /// Maximum nodes a search may expand (`None`: unlimited).
     pub max_expansions: Option<u64>,
     /// Checked between iterations/expansions; when set, the planner stops with
-    /// [`PlanError::Cancelled`].
+    /// [`Stopped::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
 }
 
@@ -226,7 +226,7 @@ pub struct PlanOutcome {
     /// The path's points from start to goal inclusive, joined by straight segments between
     /// cell centres. Grid planners (A*, Dijkstra, the colonies, GA, PSO) give every cell, each
     /// 8-adjacent to the next and legal under the request's diagonal rule; the any-angle
-    /// planners (Theta*, Lazy Theta*, [`antnav_plan::anyangle`]) give only the vertices, each segment
+    /// planners (Theta*, Lazy Theta*, [`crate::anyangle`]) give only the vertices, each segment
     /// with line of sight under the rule ([`antnav_grid::path::line_of_sight`]).
     /// [`antnav_grid::path::traced_cells`] turns either into the cells the path passes through.
     pub path: Vec<GridCoord>,

@@ -29,7 +29,7 @@
 //! are checked first; a goal that cannot be reached is [`PlanError::NoPath`]. The reachability
 //! part of the validation is done lazily, so a query does not pay for a flood fill of the whole
 //! map: a search that empties its open list has proved there is no path; a search stopped by
-//! the budget ([`PlanError::BudgetExhausted`]) or by the cancel flag ([`PlanError::Cancelled`])
+//! the budget ([`Stopped::BudgetExhausted`]) or by the cancel flag ([`Stopped::Cancelled`])
 //! first runs the reachability check and reports `NoPath` when the goal is unreachable, exactly
 //! as validating first would have.
 

@@ -1,6 +1,6 @@
 //! The robot stage: what the robot reaches (the tracker's limits), the tracker's parameters,
 //! and the constants of the paper's analytic energy at the speeds the tracker will command,
-//! measured by driving the simulated robot ([`crate::calibrate`]) once per robot and speeds
+//! measured by driving the simulated robot ([`crate::calibrate()`]) once per robot and speeds
 //! through the run's [`Calibrations`].
 
 use antnav_robot::DiffDriveModel;

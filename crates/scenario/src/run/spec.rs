@@ -66,7 +66,7 @@ pub struct RunSpec {
     /// ([`TrackerParams::for_robot`] with the limits the motors reach), with
     /// `circumscribed_radius` the footprint's, `collision_check_resolution` the grid's and
     /// `use_velocity_scaled_lookahead_dist` on and goal tolerances 0.05 m and 0.1 rad (see
-    /// [`tracker_params`]).
+    /// [`tracker_params`](super::tracker_params)).
     pub tracker: Option<TrackerParams>,
     /// Tracker parameter overrides by Nav2 name, applied after the above.
     pub tracker_overrides: Vec<(String, String)>,

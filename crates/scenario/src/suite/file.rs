@@ -135,7 +135,7 @@ pub struct Override {
 pub type Line = usize;
 
 /// One scenario of a suite file, checked for form (files are checked by
-/// [`super::prepare`]).
+/// [`super::prepare()`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioDef {
     /// Name, unique in the suite.

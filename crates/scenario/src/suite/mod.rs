@@ -2,7 +2,7 @@
 //! parallel with deterministic results, and written as `results.json`, `results.csv`,
 //! `report.md` and SVG plots.
 //!
-//! - [`file`]: the suite format and its parser (errors name file, line and key).
+//! - [`file`](mod@file): the suite format and its parser (errors name file, line and key).
 //! - [`prepare()`]: loads every map, world, pairs file and robot and builds every planner once,
 //!   so bad input fails before anything runs; expands the scenarios into [`Job`]s.
 //! - [`run_jobs`]: runs jobs on a rayon pool of a given size; each job's seed comes from its
