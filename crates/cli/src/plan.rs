@@ -26,7 +26,7 @@ use antnav_metrics::summary::RunSummary;
 use antnav_metrics::{MetricsConfig, SafetyParams};
 use antnav_planners as registry;
 use antnav_planners::{NoopObserver, PlanError, PlanOutcome};
-use antnav_scenario::query::summarise;
+use antnav_scenario::query::{score, summarise};
 use antnav_scenario::{InflationBlame, PlanQuery, PlanRun, Scored};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
@@ -515,13 +515,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 bail!("--planner {}: {e}", planner.name());
             }
             let scored = match &run.result {
-                Ok(o) => Some(PlanQuery::score(
-                    o,
-                    &map,
-                    &distance,
-                    &objective,
-                    run.compute_time_s,
-                )?),
+                Ok(o) => Some(score(o, &map, &distance, &objective, run.compute_time_s)?),
                 Err(_) => None,
             };
             let record = RunRecord {

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use antnav_grid::path::traced_cells;
 use antnav_grid::{DiagonalRule, DistanceField, GridCoord, OccupancyGrid};
-use antnav_metrics::summary::RunSummary;
+use antnav_metrics::summary::{RunSample, RunSummary};
 use antnav_metrics::{MetricsConfig, PathMetrics};
 use antnav_planners::{
     PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner, RequestError, validate_request,
@@ -99,25 +99,6 @@ impl<'a> PlanQuery<'a> {
         }
     }
 
-    /// Scores a run's path on `map` (the map before inflation) and its distance field
-    /// `distance`, with `objective` (its time term the run's compute time).
-    pub fn score(
-        outcome: &PlanOutcome,
-        map: &OccupancyGrid,
-        distance: &DistanceField,
-        objective: &MetricsConfig,
-        compute_time_s: f64,
-    ) -> Result<Scored, PlanError> {
-        let config = MetricsConfig {
-            time_term_s: compute_time_s,
-            ..*objective
-        };
-        Ok(Scored {
-            metrics: PathMetrics::evaluate(&outcome.path, map, distance, &config)?,
-            clearance_m: clearance_m(&outcome.path, distance),
-        })
-    }
-
     /// Whether inflation caused `error`: an endpoint free on `map` (the map before inflation)
     /// but covered by the inflated obstacles, or a query `map` connects (never, when the
     /// planning grid is the map).
@@ -146,6 +127,25 @@ impl<'a> PlanQuery<'a> {
     }
 }
 
+/// Scores a run's path on `map` (the map before inflation) and its distance field `distance`,
+/// with `objective` (its time term the run's compute time).
+pub fn score(
+    outcome: &PlanOutcome,
+    map: &OccupancyGrid,
+    distance: &DistanceField,
+    objective: &MetricsConfig,
+    compute_time_s: f64,
+) -> Result<Scored, PlanError> {
+    let config = MetricsConfig {
+        time_term_s: compute_time_s,
+        ..*objective
+    };
+    Ok(Scored {
+        metrics: PathMetrics::evaluate(&outcome.path, map, distance, &config)?,
+        clearance_m: clearance_m(&outcome.path, distance),
+    })
+}
+
 /// The smallest clearance along `path`, m: from the centres of the cells it passes through (an
 /// any-angle path's segments included) to the nearest obstacle cell centre of the map whose
 /// distance field is `distance` (infinite with no obstacle).
@@ -158,9 +158,9 @@ pub fn clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
 
 /// The paper's table columns over `runs` of `planner` (see [`RunSummary`]).
 pub fn summarise(planner: &str, runs: &[PlanRun], optimum_m: Option<f64>) -> RunSummary {
-    let results: Vec<(Result<PlanOutcome, PlanError>, f64)> = runs
+    let samples: Vec<RunSample> = runs
         .iter()
-        .map(|r| (r.result.clone(), r.compute_time_s))
+        .map(|r| RunSample::of(&r.result, r.compute_time_s))
         .collect();
-    RunSummary::from_outcomes(planner, &results, optimum_m)
+    RunSummary::from_samples(planner, &samples, optimum_m)
 }
