@@ -38,8 +38,9 @@ pub struct DriveArgs {
     #[arg(long, default_value_t = 1.0)]
     cell_size_m: f64,
     /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
-    #[arg(long, default_value = "robots/turtlebot3_burger.urdf")]
-    robot: PathBuf,
+    /// Default: the TurtleBot3 Burger of robots/, built in (as `plan` and `run`).
+    #[arg(long)]
+    robot: Option<PathBuf>,
     /// Constant command `V,OMEGA`: forward speed m/s, yaw rate rad/s. Beyond what the motors
     /// reach the robot drives at its limit, with a warning.
     #[arg(
@@ -239,6 +240,12 @@ type CommandFn = Box<dyn Fn(f64) -> DriveCommand>;
 
 /// Runs `antnav drive`.
 pub fn run(args: &DriveArgs) -> Result<ExitCode> {
+    if let Some(csv) = &args.csv {
+        crate::args::check_output("csv", csv, "csv", "")?;
+    }
+    if let Some(svg) = &args.svg {
+        crate::args::check_output("svg", svg, "svg", "")?;
+    }
     let report = simulate(args)?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
@@ -250,8 +257,8 @@ pub fn run(args: &DriveArgs) -> Result<ExitCode> {
         draw(svg, &report)?;
     }
     match args.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&to_json(&report))?),
-        Format::Text => print_text(&report),
+        Format::Json => outln!("{}", serde_json::to_string_pretty(&to_json(&report))?),
+        Format::Text => print_text(&report)?,
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -295,7 +302,7 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
         );
     }
     let world = crate::maps::load_world(&args.world, args.cell_size_m)?;
-    let model = antnav_robot::load_urdf_file(&args.robot)?;
+    let model = crate::robot::load_robot(args.robot.as_deref())?;
     let (v_max, w_max) = (
         model.max_linear_speed_m_s(),
         model.max_angular_speed_rad_s(),
@@ -366,7 +373,10 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
     Ok(Report {
         world: display_name(&args.world),
         world_shapes: world,
-        robot: display_name(&args.robot),
+        robot: args
+            .robot
+            .as_deref()
+            .map_or_else(|| "TurtleBot3 Burger (built in)".into(), display_name),
         warnings,
         physics_hz: args.physics_hz,
         energy_scope: args.energy_scope,
@@ -444,9 +454,9 @@ fn to_csv(samples: &[Sample]) -> Result<Vec<u8>> {
     w.into_inner().context("writing the trajectory CSV")
 }
 
-/// Draws the world (rasterised at its resolution) and the trajectory into `svg`.
+/// Draws the world (its true shapes) and the trajectory into `svg`.
 fn draw(svg: &Path, report: &Report) -> Result<()> {
-    use antnav_scenario::plots::{MapLine, MapPlot, map_plot};
+    use antnav_scenario::plots::{Line, MapPlot, colour, map_plot};
     let grid = report.world_shapes.rasterise()?;
     let points: Vec<(f64, f64)> =
         std::iter::once((report.start.translation.x, report.start.translation.y))
@@ -463,13 +473,14 @@ fn draw(svg: &Path, report: &Report) -> Result<()> {
         &MapPlot {
             title: &title,
             grid: &grid,
+            world: Some(&report.world_shapes),
             inflated: None,
-            lines: &[MapLine {
-                label: format!("trajectory ({} contact steps)", s.contact_steps),
-                colour: 1,
-                points_m: points.clone(),
-                width_px: 2,
-            }],
+            lines: &[Line::new(
+                format!("trajectory ({} contact steps)", s.contact_steps),
+                colour(1),
+                points.clone(),
+                2,
+            )],
             endpoints: &[(points[0], end)],
             endpoint_labels: ["start", "end"],
         },
@@ -523,16 +534,20 @@ fn to_json(report: &Report) -> serde_json::Value {
     })
 }
 
-fn print_text(report: &Report) {
+fn print_text(report: &Report) -> anyhow::Result<()> {
     let s = &report.collector.summary;
     let end = s.end.unwrap_or(report.start);
-    println!(
+    outln!(
         "world {}  robot {}  physics {} Hz  {} steps, {:.3} s",
-        report.world, report.robot, report.physics_hz, s.steps, s.duration_s
+        report.world,
+        report.robot,
+        report.physics_hz,
+        s.steps,
+        s.duration_s
     );
-    println!("start {}", describe_pose(&report.start));
-    println!("end   {}", describe_pose(&end));
-    println!(
+    outln!("start {}", describe_pose(&report.start));
+    outln!("end   {}", describe_pose(&end));
+    outln!(
         "distance {:.3} m  turned {:.1}°  mean speed {:.4} m/s  max speed {:.4} m/s",
         s.distance_m,
         s.turned_rad.to_degrees(),
@@ -540,9 +555,9 @@ fn print_text(report: &Report) {
         s.max_speed_m_s
     );
     match report.collector.first_contact_s {
-        None => println!("contacts none"),
+        None => outln!("contacts none"),
         Some(t) => {
-            println!(
+            outln!(
                 "contacts {} steps ({:.2} s), first at {t:.3} s{}, with:",
                 s.contact_steps,
                 s.contact_steps as f64 / report.physics_hz,
@@ -553,17 +568,17 @@ fn print_text(report: &Report) {
                 }
             );
             for &i in &s.obstacles_touched {
-                println!("  {}", describe_obstacle(&report.world_shapes, i));
+                outln!("  {}", describe_obstacle(&report.world_shapes, i));
             }
         }
     }
-    println!(
+    outln!(
         "energy {:.3} J  mean power {:.3} W  max power {:.3} W (one step)",
         s.energy_j,
         s.mean_power_w(),
         s.max_power_w
     );
-    println!(
+    outln!(
         "energy parts: motion {:.3} J  standby {:.3} J  baseline {:.3} J; scored ({}) {:.3} J",
         s.energy_motion_j,
         s.energy_standby_j,
@@ -571,16 +586,17 @@ fn print_text(report: &Report) {
         report.energy_scope.name(),
         s.energy_in_j(report.energy_scope)
     );
-    println!(
+    outln!(
         "peak power {:.3} W over {:.0} ms  peak winding current {:.3} A",
         s.peak_power_w,
         s.peak_power_window_s * 1000.0,
         s.peak_winding_current_a
     );
-    println!(
+    outln!(
         "trajectory: {} samples every {SAMPLE_S} s in --format json and --csv FILE",
         report.collector.samples.len()
     );
+    Ok(())
 }
 
 #[cfg(test)]
@@ -690,7 +706,7 @@ mod tests {
             cell_size_m: 1.0,
             csv: None,
             svg: None,
-            robot: repo("robots/turtlebot3_burger.urdf"),
+            robot: None,
             cmd: cmd.map(str::to_owned),
             script,
             for_s: for_s.to_owned(),
@@ -773,7 +789,7 @@ mod tests {
             err(args("worlds/absent.toml", Some("0.2,0"), None, "1", None)).contains("absent.toml")
         );
         let mut no_robot = args(office, Some("0.2,0"), None, "1", None);
-        no_robot.robot = repo("robots/absent.urdf");
+        no_robot.robot = Some(repo("robots/absent.urdf"));
         assert!(err(no_robot).contains("absent.urdf"));
         assert!(err(args(office, Some("0.2"), None, "1", None)).starts_with("--cmd `0.2`"));
         assert!(err(args(office, Some("0.2,0"), None, "-3", None)).starts_with("--for `-3`"));

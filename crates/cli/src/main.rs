@@ -6,6 +6,24 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `println!` that returns the error instead of panicking: a closed stdout (`antnav plan | head
+/// -1`) ends the command quietly (see [`is_broken_pipe`]) rather than with a panic.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)?
+    }};
+}
+
+/// `print!` that returns the error instead of panicking (see [`outln!`]).
+#[allow(unused_macros)]
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*)?
+    }};
+}
+
 mod args;
 mod drive;
 mod maps;
@@ -48,6 +66,14 @@ enum Command {
     Suite(suite::SuiteArgs),
 }
 
+/// Whether `e` is a write to a closed pipe.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 /// Flags of `antnav planners`.
 #[derive(Debug, clap::Args)]
 struct PlannersArgs {
@@ -59,27 +85,27 @@ struct PlannersArgs {
 fn planners(args: &PlannersArgs) -> anyhow::Result<ExitCode> {
     let Some(name) = &args.name else {
         for row in antnav_planners::PLANNERS {
-            println!("{:<16} {}", row.name, row.description);
+            outln!("{:<16} {}", row.name, row.description);
         }
         return Ok(ExitCode::SUCCESS);
     };
     let row = antnav_planners::planner(name)?;
-    println!("{}: {}", row.name, row.description);
-    println!(
+    outln!("{}: {}", row.name, row.description);
+    outln!(
         "seeded: {}; ranks by the objective R (needs the robot's energy constants): {}",
         if row.seeded { "yes" } else { "no" },
         if row.needs_objective { "yes" } else { "no" }
     );
     let params = row.parameters();
     if params.is_empty() {
-        println!("no parameters");
+        outln!("no parameters");
         return Ok(ExitCode::SUCCESS);
     }
-    println!("parameters (--set KEY=VALUE; the values are this planner's defaults):");
+    outln!("parameters (--set KEY=VALUE; the values are this planner's defaults):");
     let w = params.iter().map(|p| p.name.len()).max().unwrap_or(0);
     let v = params.iter().map(|p| p.value.len()).max().unwrap_or(0);
     for p in &params {
-        println!("  {:w$}  {:v$}  {} ({})", p.name, p.value, p.doc, p.kind);
+        outln!("  {:w$}  {:v$}  {} ({})", p.name, p.value, p.doc, p.kind);
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -106,6 +132,8 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        // The reader went away (`| head`): what it wanted, it has; nothing to report.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)

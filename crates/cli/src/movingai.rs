@@ -95,7 +95,7 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
     let median_s = times_s[times_s.len() / 2];
     let total_s: f64 = times_s.iter().sum();
     let matched = scenarios.len() - mismatches.len();
-    println!(
+    outln!(
         "{}: {} {}/{} matched the optimum ({}), median {:.3} ms/query, mean {:.3} ms/query",
         args.scen.display(),
         args.planner,
@@ -115,12 +115,12 @@ pub fn run(args: &MovingAiArgs) -> Result<ExitCode> {
             s.optimal_length
         );
         match found {
-            Ok(l) => println!("{what}, found {l:.8} m"),
-            Err(e) => println!("{what}, planner failed: {e}"),
+            Ok(l) => outln!("{what}, found {l:.8} m"),
+            Err(e) => outln!("{what}, planner failed: {e}"),
         }
     }
     if mismatches.len() > 10 {
-        println!("  ... and {} more", mismatches.len() - 10);
+        outln!("  ... and {} more", mismatches.len() - 10);
     }
     Ok(if mismatches.is_empty() {
         ExitCode::SUCCESS

@@ -6,7 +6,8 @@
 use std::path::Path;
 
 use antnav_grid::{GridCoord, OccupancyGrid};
-use antnav_scenario::plots::{MapLine, MapPlot, Xy, map_plot};
+use antnav_scenario::plots::{Line, MapPlot, Xy, map_plot, planner_colour};
+use antnav_world::World;
 use anyhow::{Context, Result};
 
 /// One planner's best path.
@@ -33,25 +34,29 @@ pub fn world_points(grid: &OccupancyGrid, cells: &[GridCoord]) -> Vec<Xy> {
         .collect()
 }
 
-/// Draws `map`, the cells `inflated` adds, and each planner's best path (colour i for the
-/// i-th) with start and goal into `svg`.
+/// Draws `map` (the true shapes of `world` when the map is one), the cells `inflated` adds,
+/// and each planner's best path in its colour ([`planner_colour`]) with start and goal into
+/// `svg`.
+#[allow(clippy::too_many_arguments)]
 pub fn draw_plan(
     svg: &Path,
     map_name: &str,
     map: &OccupancyGrid,
+    world: Option<&World>,
     inflated: &OccupancyGrid,
     paths: &[PlannedPath],
     start: GridCoord,
     goal: GridCoord,
 ) -> Result<()> {
-    let lines: Vec<MapLine> = paths
+    let lines: Vec<Line> = paths
         .iter()
-        .enumerate()
-        .map(|(i, p)| MapLine {
-            label: format!("{} ({:.3} m, {} turns)", p.planner, p.length_m, p.turns),
-            colour: i,
-            points_m: world_points(inflated, &p.cells),
-            width_px: 2,
+        .map(|p| {
+            Line::new(
+                format!("{} ({:.3} m, {} turns)", p.planner, p.length_m, p.turns),
+                planner_colour(&p.planner),
+                world_points(inflated, &p.cells),
+                2,
+            )
         })
         .collect();
     let ends = world_points(inflated, &[start, goal]);
@@ -61,6 +66,7 @@ pub fn draw_plan(
         &MapPlot {
             title: &title,
             grid: map,
+            world,
             inflated: Some(inflated),
             lines: &lines,
             endpoints: &[(ends[0], ends[1])],

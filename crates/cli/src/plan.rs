@@ -346,6 +346,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     {
         bail!("--safety-radius-m {r}: must be a finite number of metres, 0 or more");
     }
+    if let Some(svg) = &args.svg {
+        crate::args::check_output("svg", svg, "svg", "")?;
+    }
+    args.recording.check()?;
     let split = crate::overrides::split(&args.planner, &args.set)?;
     let kind = MapKind::of(&args.map);
     let map = load_grid(&args.map)?;
@@ -535,6 +539,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         observer.finish().context("finishing the recording")?;
     }
     if let Some(svg) = &args.svg {
+        let world = match crate::maps::MapKind::of(&args.map) {
+            crate::maps::MapKind::World => Some(antnav_world::World::from_file(&args.map)?),
+            _ => None,
+        };
         crate::pictures::draw_plan(
             svg,
             &args.map.file_name().map_or_else(
@@ -542,6 +550,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 |n| n.to_string_lossy().into_owned(),
             ),
             &map,
+            world.as_ref(),
             &grid,
             &best_runs(&records),
             start.cell,
@@ -559,10 +568,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 "runs": run_values,
                 "summaries": summaries,
             });
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            outln!("{}", serde_json::to_string_pretty(&v)?);
         }
         Format::Text => {
-            println!(
+            outln!(
                 "map {} ({}, {}x{} cells of {} m), {}, obstacles inflated by {:.3} m ({})",
                 args.map.display(),
                 kind.name(),
@@ -573,16 +582,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 inflation.radius_m,
                 inflation.why
             );
-            println!("{}", describe(&grid, &start));
-            println!("{}", describe(&grid, &goal));
+            outln!("{}", describe(&grid, &start));
+            outln!("{}", describe(&grid, &goal));
             match optimum_m {
-                Some(opt) => println!("optimum {opt:.3} m (Dijkstra, same rule and inflation)"),
-                None => println!("optimum: none (Dijkstra found no path)"),
+                Some(opt) => outln!("optimum {opt:.3} m (Dijkstra, same rule and inflation)"),
+                None => outln!("optimum: none (Dijkstra found no path)"),
             }
             if detail {
-                print_detail(args, kind, &grid, &start, &goal, &records[0], &safety);
+                print_detail(args, kind, &grid, &start, &goal, &records[0], &safety)?;
             } else {
-                print_table(args, &summaries);
+                print_table(args, &summaries)?;
             }
         }
     }
@@ -713,13 +722,14 @@ fn run_json(r: &RunRecord, index: usize, seed: u64, grid: &OccupancyGrid) -> Val
 }
 
 /// The table of several planners or runs, with units and a complete legend.
-fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
+fn print_table(args: &PlanArgs, summaries: &[RunSummary]) -> anyhow::Result<()> {
     let runs = if args.runs == 1 { "run" } else { "runs" };
-    println!(
+    outln!(
         "{} {runs} per planner; seeded planners from seed {}",
-        args.runs, args.seed
+        args.runs,
+        args.seed
     );
-    println!(
+    outln!(
         "{:<15} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
         "planner",
         "best_m",
@@ -749,7 +759,7 @@ fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
         let st = s.convergence_settled;
         let has_iterations = c.is_some() || st.is_some() || s.never_settled > 0;
         let dash = |x: String| if has_iterations { x } else { "–".into() };
-        println!(
+        outln!(
             "{:<15} {:>9} {:>9} {:>8} {:>7} {:>7} | {:>4} {:>6} {:>5} | {:>4} {:>6} {:>4} | {:>5} {:>7} {:>5} {:>9}",
             s.planner,
             f(l.map(|x| x.best), 3),
@@ -778,13 +788,14 @@ fn print_table(args: &PlanArgs, summaries: &[RunSummary]) {
         "turns: turns of the best path; success: runs with a path; hits: runs at the optimum (relative 1e-6)",
         "median_s: median compute time per run, s; –: not applicable (no iterations, or no path)",
     ] {
-        println!("  {line}");
+        outln!("  {line}");
     }
     for s in summaries {
         for (msg, n) in &s.errors {
-            println!("{}: {n} run(s) failed: {msg}", s.planner);
+            outln!("{}: {n} run(s) failed: {msg}", s.planner);
         }
     }
+    Ok(())
 }
 
 /// Text output of one planner's single run: the map with the path (small maps), then the
@@ -797,13 +808,13 @@ fn print_detail(
     goal: &Endpoint,
     record: &RunRecord,
     safety: &SafetyParams,
-) {
+) -> anyhow::Result<()> {
     let planner = &record.planner;
     let o = match &record.run.result {
         Ok(o) => o,
         Err(e) => {
-            println!("{planner}: no path: {e}");
-            return;
+            outln!("{planner}: no path: {e}");
+            return Ok(());
         }
     };
     let small = grid.width() <= 160 && grid.height() <= 160;
@@ -832,10 +843,10 @@ fn print_detail(
                     }
                 })
                 .collect();
-            println!("{row}");
+            outln!("{row}");
         }
     } else {
-        println!(
+        outln!(
             "({}x{} cells: too large to draw as text; --svg FILE draws it)",
             grid.width(),
             grid.height()
@@ -846,38 +857,41 @@ fn print_detail(
     } else {
         String::new()
     };
-    println!("planner        {planner} ({}{seed})", args.diagonal);
-    println!("length         {:.4} m", o.length_m);
-    println!("turns          {}", o.turns);
+    outln!("planner        {planner} ({}{seed})", args.diagonal);
+    outln!("length         {:.4} m", o.length_m);
+    outln!("turns          {}", o.turns);
     match record.scored.as_ref().map(|s| s.clearance_m) {
-        Some(c) if c.is_finite() => println!(
+        Some(c) if c.is_finite() => outln!(
             "min clearance  {c:.3} m (path cell centres to the nearest obstacle cell centre, uninflated map)"
         ),
-        _ => println!("min clearance  no obstacle on the map"),
+        _ => outln!("min clearance  no obstacle on the map"),
     }
     if let Some(m) = record.scored.as_ref().map(|s| &s.metrics) {
         if m.dangerous_points == 0 {
-            println!(
+            outln!(
                 "safety S       no dangerous point (every path cell at least R_s = {:.3} m from obstacles; Eq. 22 then gives S = {:.1} m, in the JSON)",
-                safety.safety_radius_m, m.safety
+                safety.safety_radius_m,
+                m.safety
             );
         } else {
-            println!(
+            outln!(
                 "safety S       {:.4} m (Eq. 22; {} dangerous points closer than R_s = {:.3} m)",
-                m.safety, m.dangerous_points, safety.safety_radius_m
+                m.safety,
+                m.dangerous_points,
+                safety.safety_radius_m
             );
         }
-        println!(
+        outln!(
             "energy E       {:.3} J (Eq. 24-28, analytic, calibrated on the simulated robot)",
             m.energy.total
         );
-        println!(
+        outln!(
             "objective R    {:.4} (Eq. 31: weighted sum of L in m, 1/S, E in J and T in s)",
             m.objective
         );
     }
-    println!("compute time   {:.6} s", record.run.compute_time_s);
-    println!("path points    {}", o.path.len());
+    outln!("compute time   {:.6} s", record.run.compute_time_s);
+    outln!("path points    {}", o.path.len());
     if small && !kind.is_metric() {
         let (w, h) = (grid.width(), grid.height());
         let cells: Vec<String> = o
@@ -887,15 +901,16 @@ fn print_detail(
                 paper_number_from_coord(w, h, c).map_or_else(|_| "?".into(), |n| n.to_string())
             })
             .collect();
-        println!("path (Eq. 1 cell numbers) {}", cells.join(" "));
+        outln!("path (Eq. 1 cell numbers) {}", cells.join(" "));
     } else {
         let (a, b) = (o.path[0], o.path[o.path.len() - 1]);
-        println!(
+        outln!(
             "path           {} -> {}; --format json lists every point",
             grid_and_world(grid, a),
             grid_and_world(grid, b)
         );
     }
+    Ok(())
 }
 
 #[cfg(test)]

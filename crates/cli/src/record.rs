@@ -27,12 +27,41 @@ impl RecordArgs {
         self.record.is_some() || self.rerun.is_some()
     }
 
+    /// Refuses output files that cannot be right: a missing folder, or a name whose extension
+    /// is the other format's (`--record x.rrd` would write MCAP under a Rerun name).
+    pub fn check(&self) -> Result<()> {
+        if let Some(p) = &self.record {
+            crate::args::check_output(
+                "record",
+                p,
+                "mcap",
+                &format!(
+                    "--record writes MCAP; a Rerun recording is --rerun {}",
+                    p.display()
+                ),
+            )?;
+        }
+        if let Some(p) = &self.rerun {
+            crate::args::check_output(
+                "rerun",
+                p,
+                "rrd",
+                &format!(
+                    "--rerun writes Rerun; an MCAP recording is --record {}",
+                    p.display()
+                ),
+            )?;
+        }
+        Ok(())
+    }
+
     /// The recorders asked for, fed with `meta`; `None` when none was asked for.
     pub fn open(&self, meta: &RecordMeta) -> Result<Option<Box<dyn Recorder>>> {
         let options = RecordOptions {
             pheromone_every: self.pheromone_every,
             ..RecordOptions::default()
         };
+        self.check()?;
         let mut recorders: Vec<Box<dyn Recorder>> = Vec::new();
         if let Some(p) = &self.record {
             recorders.push(

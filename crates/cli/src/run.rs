@@ -201,8 +201,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     spinner.finish_and_clear();
     let output = output?;
     match args.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&output.result)?),
-        Format::Text => print_text(&spec, &world_path, &output),
+        Format::Json => outln!("{}", serde_json::to_string_pretty(&output.result)?),
+        Format::Text => print_text(&spec, &world_path, &output)?,
     }
     Ok(match output.result.outcome {
         Outcome::Reached => ExitCode::SUCCESS,
@@ -217,10 +217,10 @@ fn opt(v: Option<f64>, digits: usize, unit: &str) -> String {
 }
 
 /// The text report.
-fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
+fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) -> anyhow::Result<()> {
     let r = &out.result;
     let yaw = |y: Option<f64>| y.map_or("any".to_string(), |y| format!("{:.1}°", y.to_degrees()));
-    println!(
+    outln!(
         "world {} ({}), robot {}, planner {} (seed {}, {}), post-processing {}",
         world_path.display(),
         spec.world.name,
@@ -230,7 +230,7 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
         spec.diagonal,
         spec.post
     );
-    println!(
+    outln!(
         "start ({:.3}, {:.3}) m heading {:.1}°  ->  goal ({:.3}, {:.3}) m heading {}",
         out.start.translation.x,
         out.start.translation.y,
@@ -239,13 +239,15 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
         spec.goal_m[1],
         yaw(spec.goal_yaw_rad)
     );
-    println!(
+    outln!(
         "inflation {:.3} m; tracker limits {:.4} m/s, {:.3} rad/s (what the motors reach)",
-        out.inflation_radius_m, out.limits.max_linear_vel_mps, out.limits.max_angular_vel_radps
+        out.inflation_radius_m,
+        out.limits.max_linear_vel_mps,
+        out.limits.max_angular_vel_radps
     );
-    println!("outcome          {} ({})", r.outcome, out.detail);
+    outln!("outcome          {} ({})", r.outcome, out.detail);
     if let Some(p) = &out.processed {
-        println!(
+        outln!(
             "planned          {} cells, {:.3} m, {} turns; after {}: {:.3} m, {} turns, min clearance {:.3} m",
             out.planned_world_m.len(),
             p.before.length_m,
@@ -256,24 +258,27 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
             p.after.min_clearance_m
         );
     }
-    println!(
+    outln!(
         "executed         {:.3} m, {} turns, min footprint clearance {:.3} m, {} contact steps",
-        r.executed_length_m, r.turns_executed, r.min_clearance_m, r.contacts
+        r.executed_length_m,
+        r.turns_executed,
+        r.min_clearance_m,
+        r.contacts
     );
-    println!(
+    outln!(
         "cross-track      mean {}, rms {}, max {}",
         opt(r.cross_track_mean_m, 4, "m"),
         opt(r.cross_track_rms_m, 4, "m"),
         opt(r.cross_track_max_m, 4, "m")
     );
-    println!(
+    outln!(
         "time             travel {:.2} s, turning in place {:.2} s (|v| < {} m/s, |ω| > {} rad/s)",
         r.travel_time_s,
         r.rotation_time_s,
         spec.rotation.max_linear_mps,
         spec.rotation.min_angular_radps
     );
-    println!(
+    outln!(
         "energy ({})  measured {:.3} J (translating {:.3} J, turning in place {:.3} J); motion {:.3} J, servo standby {:.3} J, other electronics {:.3} J",
         spec.energy_basis,
         r.energy_j,
@@ -283,11 +288,11 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
         r.energy_standby_j,
         r.energy_baseline_j
     );
-    println!(
+    outln!(
         "                 analytic (Eq. 24-28, calibrated) {}",
         opt(r.e_analytic_j, 3, "J")
     );
-    println!(
+    outln!(
         "objective R      analytic {}, measured {} (Eq. 31, weights h_L {}, h_S {}, h_E {}, h_T {})",
         opt(r.r_analytic, 4, ""),
         opt(r.r_measured, 4, ""),
@@ -296,7 +301,7 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
         spec.weights.h_energy,
         spec.weights.h_time
     );
-    println!(
+    outln!(
         "compute          planning {:.4} s, post-processing {:.4} s, tracking + simulation {:.4} s ({:.0}x real time)",
         r.planning_time_s,
         out.stages.post_processing_s,
@@ -307,4 +312,5 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) {
             0.0
         }
     );
+    Ok(())
 }

@@ -114,7 +114,7 @@ pub fn run(args: &SuiteArgs) -> Result<ExitCode> {
 fn write(results: &ResultsSet, prepared: &Prepared, out: &std::path::Path) -> Result<()> {
     let written = suite::write_outputs(results, prepared, out)?;
     let ok = results.rows.iter().filter(|r| r.ok).count();
-    println!(
+    outln!(
         "{}: {} of {} runs succeeded ({} failed) in {:.1} s; wrote {} files to {}",
         results.suite,
         ok,
@@ -124,6 +124,6 @@ fn write(results: &ResultsSet, prepared: &Prepared, out: &std::path::Path) -> Re
         written.len(),
         out.display()
     );
-    println!("report: {}", out.join("report.md").display());
+    outln!("report: {}", out.join("report.md").display());
     Ok(())
 }

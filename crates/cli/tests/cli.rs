@@ -453,3 +453,39 @@ fn movingai_checks_a_small_scenario_file() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stdout).contains("0/1 matched"));
 }
+
+/// `antnav … | head -1`: when the reader has gone, the command ends quietly with exit 0, not
+/// with a panic ("failed printing to stdout: Broken pipe", exit 101).
+#[test]
+fn a_closed_stdout_ends_the_command_quietly() {
+    use std::process::{Command, Stdio};
+    let map = fixture("pipe", "walled.txt", WALLED);
+    for args in [
+        vec![
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--start",
+            "0,0",
+            "--goal",
+            "4,0",
+        ],
+        vec!["planners"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_antnav"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Close the reading end before the command has written anything.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let e = stderr(&o);
+        assert!(
+            !e.contains("panicked") && !e.contains("Broken pipe"),
+            "{args:?}: {e}"
+        );
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {e}");
+    }
+}

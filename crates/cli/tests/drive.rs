@@ -187,3 +187,57 @@ fn contacts_name_the_obstacle_by_shape_and_place() {
         "{out}"
     );
 }
+
+/// From a folder that is not the repository and without `--robot`, `drive` drives the
+/// built-in Burger, as `plan` and `run` do.
+#[test]
+fn drive_works_outside_the_repository_with_the_built_in_burger() {
+    let dir = out_dir("elsewhere");
+    let o = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .current_dir(&dir)
+        .args([
+            "drive",
+            "--world",
+            &repo("worlds/office_10x8.toml"),
+            "--start",
+            "1.0,4.25",
+            "--cmd",
+            "0.1,0",
+            "--for",
+            "1",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["robot"].as_str().unwrap().contains("built in"), "{v}");
+    assert!(v["distance_m"].as_f64().unwrap() > 0.05, "{v}");
+}
+
+/// Outputs into a missing folder are refused before anything runs, naming the folder; nothing
+/// is written.
+#[test]
+fn outputs_into_a_missing_folder_are_refused_at_once() {
+    let dir = out_dir("missing");
+    let csv = dir.join("trajectory.csv");
+    let svg = dir.join("no-such-folder").join("drive.svg");
+    let o = drive(&[
+        "--world",
+        &repo("worlds/office_10x8.toml"),
+        "--cmd",
+        "0.1,0",
+        "--for",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("--svg") && e.contains("does not exist"), "{e}");
+    assert!(!e.contains("BackendError"), "{e}");
+    assert!(!csv.exists(), "the CSV was written before the SVG failed");
+}

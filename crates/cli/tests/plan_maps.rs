@@ -14,7 +14,7 @@ use std::process::Output;
 mod common;
 use common::{antnav, repo, stderr};
 
-use antnav_scenario::plots::{colour, svg_polylines};
+use antnav_scenario::plots::{planner_colour, svg_polylines};
 use serde_json::Value;
 
 fn json(o: &Output) -> Value {
@@ -222,7 +222,7 @@ fn svg_matches_json(test: &str, map: &Path, start: &str, goal: &str, planners: &
         "json",
     ]));
     let text = std::fs::read_to_string(&svg).unwrap();
-    for (i, planner) in planners.split(',').enumerate() {
+    for planner in planners.split(',') {
         let run = v["runs"]
             .as_array()
             .unwrap()
@@ -235,7 +235,7 @@ fn svg_matches_json(test: &str, map: &Path, start: &str, goal: &str, planners: &
             .iter()
             .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
             .collect();
-        let drawn = svg_polylines(&text, colour(i));
+        let drawn = svg_polylines(&text, planner_colour(planner));
         // The path, then the two-point legend sample.
         assert_eq!(drawn.len(), 2, "{planner}: {} polylines", drawn.len());
         let line = &drawn[0];

@@ -87,9 +87,15 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>, SuiteError> {
     results.write(dir)?;
     let mut written = vec![dir.join("results.json"), dir.join("results.csv")];
-    let grids: Vec<&antnav_grid::OccupancyGrid> =
-        prepared.scenarios.iter().map(|s| &s.grid).collect();
-    let plots = plots::draw_all(results, &grids, dir)?;
+    let maps: Vec<plots::ScenarioMap<'_>> = prepared
+        .scenarios
+        .iter()
+        .map(|s| plots::ScenarioMap {
+            grid: &s.grid,
+            world: s.world.as_ref(),
+        })
+        .collect();
+    let plots = plots::draw_all(results, &maps, dir)?;
     for (_, files) in &plots {
         written.extend(files.iter().map(|f| dir.join(f)));
     }

@@ -9,14 +9,12 @@
 use std::path::{Path, PathBuf};
 
 use antnav_grid::OccupancyGrid;
+use antnav_world::World;
 
-use crate::plots::{self, Curve, Xy};
+use crate::plots::{self, Line, Xy, planner_colour};
 
 use super::SuiteError;
 use super::results::{ResultsSet, Row, ScenarioMeta};
-
-/// A polyline over a map: legend label (empty: none), colour index, points (m), width (px).
-type MapLine = (String, usize, Vec<Xy>, u32);
 
 /// The best path of each planner of `meta` over `rows`: the shortest, and among equally short
 /// the one with fewest turns (the paper's "optimal path"); planners without a path are left
@@ -79,30 +77,23 @@ fn plot_err(e: crate::plots::PlotError) -> SuiteError {
     }
 }
 
-/// Draws `grid` and the polylines `lines` with the start and goal markers into `path`.
+/// Draws `map` (its world's true shapes where it has one) and the polylines `lines` with the
+/// start and goal markers into `path`.
 fn map_plot(
     path: &Path,
     title: &str,
-    grid: &OccupancyGrid,
-    lines: &[MapLine],
+    map: &ScenarioMap<'_>,
+    lines: &[Line],
     endpoints: &[(Xy, Xy)],
 ) -> Result<(), SuiteError> {
-    let lines: Vec<plots::MapLine> = lines
-        .iter()
-        .map(|(label, colour, points_m, width_px)| plots::MapLine {
-            label: label.clone(),
-            colour: *colour,
-            points_m: points_m.clone(),
-            width_px: *width_px,
-        })
-        .collect();
     plots::map_plot(
         path,
         &plots::MapPlot {
             title,
-            grid,
+            grid: map.grid,
+            world: map.world,
             inflated: None,
-            lines: &lines,
+            lines,
             endpoints,
             endpoint_labels: ["start", "goal"],
         },
@@ -115,7 +106,7 @@ fn curves_plot(
     title: &str,
     x_desc: &str,
     y_desc: &str,
-    series: &[Curve],
+    series: &[Line],
 ) -> Result<(), SuiteError> {
     plots::curves_plot(path, title, x_desc, y_desc, series).map_err(plot_err)
 }
@@ -133,15 +124,25 @@ pub fn speed_power_row<'a>(rows: &[&'a Row]) -> Option<&'a Row> {
         .or_else(|| with(&|_| true))
 }
 
-/// Draws every plot of `results` into `dir`, `grids[i]` being scenario i's grid; returns the
+/// What a scenario's plots draw under the paths: its grid, and the world it was rasterised
+/// from if it has one (drawn as its true shapes).
+#[derive(Debug, Clone, Copy)]
+pub struct ScenarioMap<'a> {
+    /// The grid (plan scenarios: the planning grid; drive: the world's raster).
+    pub grid: &'a OccupancyGrid,
+    /// The world, if the scenario has one.
+    pub world: Option<&'a World>,
+}
+
+/// Draws every plot of `results` into `dir`, `maps[i]` being scenario i's map; returns the
 /// file names of each scenario's plots.
 pub fn draw_all(
     results: &ResultsSet,
-    grids: &[&OccupancyGrid],
+    maps: &[ScenarioMap<'_>],
     dir: &Path,
 ) -> Result<Vec<(String, Vec<String>)>, SuiteError> {
     let mut out = Vec::new();
-    for (meta, grid) in results.scenarios.iter().zip(grids) {
+    for (meta, map) in results.scenarios.iter().zip(maps) {
         let rows: Vec<&Row> = results
             .rows
             .iter()
@@ -153,24 +154,20 @@ pub fn draw_all(
             let p = dir.join(&name);
             (name, p)
         };
-        let planner_index = |p: &str| meta.planners.iter().position(|q| q == p).unwrap_or(0);
         if meta.kind == "plan" {
             let best = best_paths(meta, &rows);
             if !best.is_empty() {
                 let lines: Vec<_> = best
                     .iter()
                     .map(|(p, r)| {
-                        (
+                        Line::new(
                             format!(
                                 "{p} ({:.3} m, {} turns)",
                                 r.length_m.unwrap_or(f64::NAN),
                                 r.turns.unwrap_or(0)
                             ),
-                            planner_index(p),
-                            r.path_world_m
-                                .iter()
-                                .map(|q| (q[0], q[1]))
-                                .collect::<Vec<_>>(),
+                            planner_colour(p),
+                            r.path_world_m.iter().map(|q| (q[0], q[1])).collect(),
                             2,
                         )
                     })
@@ -184,7 +181,7 @@ pub fn draw_all(
                 map_plot(
                     &path,
                     &format!("{}: best path per planner", meta.name),
-                    grid,
+                    map,
                     &lines,
                     &ends,
                 )?;
@@ -195,8 +192,8 @@ pub fn draw_all(
                 let series: Vec<_> = curves
                     .into_iter()
                     .map(|(p, pts)| {
-                        let i = planner_index(&p);
-                        (p, i, pts)
+                        let c = planner_colour(&p);
+                        Line::new(p, c, pts, 2)
                     })
                     .collect();
                 let (name, path) = file("convergence");
@@ -213,8 +210,8 @@ pub fn draw_all(
             let mut lines = Vec::new();
             let mut ends = Vec::new();
             for r in rows.iter().filter(|r| r.run == 0) {
-                let i = planner_index(&r.planner);
-                let first_of_planner = !lines.iter().any(|(_, c, _, _): &MapLine| *c == i);
+                let c = planner_colour(&r.planner);
+                let first_of_planner = !lines.iter().any(|l: &Line| l.colour == c);
                 let tag = |what: &str| {
                     if first_of_planner {
                         format!("{} {what}", r.planner)
@@ -223,17 +220,17 @@ pub fn draw_all(
                     }
                 };
                 if !r.path_world_m.is_empty() {
-                    lines.push((
+                    lines.push(Line::new(
                         tag("planned"),
-                        i,
+                        c,
                         r.path_world_m.iter().map(|q| (q[0], q[1])).collect(),
                         1,
                     ));
                 }
                 if !r.executed.is_empty() {
-                    lines.push((
+                    lines.push(Line::new(
                         tag("executed"),
-                        i,
+                        c,
                         r.executed.iter().map(|s| (s[1], s[2])).collect(),
                         3,
                     ));
@@ -247,7 +244,7 @@ pub fn draw_all(
                 map_plot(
                     &path,
                     &format!("{}: planned (thin) and executed (thick)", meta.name),
-                    grid,
+                    map,
                     &lines,
                     &ends,
                 )?;
@@ -268,7 +265,7 @@ pub fn draw_all(
                     &format!("{what}: forward speed"),
                     "time (s)",
                     "speed (m/s)",
-                    &[("speed".into(), 1, speed)],
+                    &[Line::new("speed", planner_colour(&r.planner), speed, 2)],
                 )?;
                 files.push(name);
                 let (name, path) = file("power");
@@ -277,7 +274,7 @@ pub fn draw_all(
                     &format!("{what}: electrical power"),
                     "time (s)",
                     "power (W)",
-                    &[("power".into(), 0, power)],
+                    &[Line::new("power", planner_colour(&r.planner), power, 2)],
                 )?;
                 files.push(name);
             }
