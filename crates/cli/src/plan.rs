@@ -22,11 +22,11 @@ use antnav_grid::numbering::{
     coord_from_paper_number, coord_from_top_left, paper_number_from_coord, top_left_from_coord,
 };
 use antnav_grid::{CellState, DiagonalRule, GridCoord, OccupancyGrid, inflate};
-use antnav_metrics::summary::RunSummary;
+use antnav_metrics::summary::{RunSample, RunSummary};
 use antnav_metrics::{MetricsConfig, SafetyParams};
 use antnav_planners as registry;
-use antnav_planners::{NoopObserver, PlanError, PlanOutcome};
-use antnav_scenario::query::{score, summarise};
+use antnav_planners::{NoopObserver, PlanError};
+use antnav_scenario::query::score;
 use antnav_scenario::{InflationBlame, PlanQuery, PlanRun, Scored};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
@@ -325,16 +325,24 @@ fn blame_inflation(
 }
 
 /// A planner's run, for output and pictures.
+#[derive(Clone)]
 struct RunRecord {
     planner: String,
     run: PlanRun,
     scored: Option<Scored>,
 }
 
+/// The most runs per planner `--runs` takes: each run's sample is kept for the table (and
+/// its whole path for `--format json`), so the count bounds the memory a typo can claim.
+pub const MAX_RUNS: usize = 100_000;
+
 /// Runs `antnav plan`.
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
-    if args.runs == 0 {
-        bail!("--runs must be at least 1");
+    if args.runs == 0 || args.runs > MAX_RUNS {
+        bail!(
+            "--runs {}: give 1 to {MAX_RUNS} runs per planner (the paper's tables use 50)",
+            args.runs
+        );
     }
     if let Some(r) = args.inflate_m
         && !(r.is_finite() && r >= 0.0)
@@ -412,12 +420,19 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             }
         }
     }
+    // Ctrl-C stops the run under way (between colony iterations) and the runs not started;
+    // what finished is reported, with exit code 130.
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = cancel.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("installing the Ctrl-C handler")?;
+    let cancelled = || cancel.load(std::sync::atomic::Ordering::Relaxed);
     let query = PlanQuery {
         grid: &grid,
         start: start.cell,
         goal: goal.cell,
         diagonal: args.diagonal,
-        cancel: None,
+        cancel: Some(&cancel),
     };
     if let Err(e) = query.validate() {
         eprintln!("error: {}: {e}", args.map.display());
@@ -479,12 +494,20 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         "planning",
         planners.iter().any(|p| seeded(p.name())) && (args.runs > 1 || grid.len() > 40_000),
     );
-    let mut records: Vec<RunRecord> = Vec::new();
+    // Only what is reported is kept: each run's sample for the table, its JSON when JSON is
+    // asked for, and each planner's first and best runs (the detail and the picture).
+    let mut first_records: Vec<RunRecord> = Vec::new();
+    let mut best_records: Vec<RunRecord> = Vec::new();
     let mut run_values = Vec::new();
     let mut summaries = Vec::new();
-    for planner in &planners {
-        let mut runs = Vec::with_capacity(args.runs);
+    let mut runs_done = 0usize;
+    'planners: for planner in &planners {
+        let mut samples = Vec::with_capacity(args.runs);
         for r in 0..args.runs {
+            if cancelled() {
+                summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
+                break 'planners;
+            }
             progress.set_message(format!("{} run {}/{}", planner.name(), r + 1, args.runs));
             let seed = args.seed.wrapping_add(r as u64);
             let run = match recording.as_mut() {
@@ -518,22 +541,46 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 progress.finish_and_clear();
                 bail!("--planner {}: {e}", planner.name());
             }
+            if run.result.as_ref().err().is_some_and(PlanError::is_cancelled) {
+                summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
+                break 'planners;
+            }
             let scored = match &run.result {
                 Ok(o) => Some(score(o, &map, &distance, &objective, run.compute_time_s)?),
                 Err(_) => None,
             };
+            samples.push(RunSample::of(&run.result, run.compute_time_s));
+            runs_done += 1;
             let record = RunRecord {
                 planner: planner.name().to_string(),
-                run: run.clone(),
+                run,
                 scored,
             };
-            run_values.push(run_json(&record, r, seed, &grid));
-            records.push(record);
-            runs.push(run);
+            if args.format == Format::Json {
+                run_values.push(run_json(&record, r, seed, &grid));
+            }
+            let better = match best_records.iter().position(|b| b.planner == record.planner) {
+                None => true,
+                Some(i) => is_better(&record, &best_records[i]),
+            };
+            if better {
+                best_records.retain(|b| b.planner != record.planner);
+                best_records.push(record.clone());
+            }
+            if r == 0 {
+                first_records.push(record);
+            }
         }
-        summaries.push(summarise(planner.name(), &runs, optimum_m));
+        summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
     }
     progress.finish_and_clear();
+    let interrupted = cancelled();
+    if interrupted {
+        eprintln!(
+            "interrupted (Ctrl-C): {runs_done} of {} runs finished; reporting those",
+            planners.len() * args.runs
+        );
+    }
 
     if let Some(observer) = recording {
         observer.finish().context("finishing the recording")?;
@@ -552,12 +599,12 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             &map,
             world.as_ref(),
             &grid,
-            &best_runs(&records),
+            &best_runs(&planners, &best_records),
             start.cell,
             goal.cell,
         )?;
     }
-    let blame = records.iter().find_map(|r| match &r.run.result {
+    let blame = first_records.iter().find_map(|r| match &r.run.result {
         Err(e) => blame_inflation(&query, &map, &inflation, [&start, &goal], e),
         Ok(_) => None,
     });
@@ -588,8 +635,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 Some(opt) => outln!("optimum {opt:.3} m (Dijkstra, same rule and inflation)"),
                 None => outln!("optimum: none (Dijkstra found no path)"),
             }
-            if detail {
-                print_detail(args, kind, &grid, &start, &goal, &records[0], &safety)?;
+            if let (true, Some(first)) = (detail, first_records.first()) {
+                print_detail(args, kind, &grid, &start, &goal, first, &safety)?;
             } else {
                 print_table(args, &summaries)?;
             }
@@ -599,35 +646,43 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         eprintln!("note: {why}");
     }
     let every_planner_found_a_path = summaries.iter().all(|s| s.successes > 0);
-    Ok(if every_planner_found_a_path {
+    Ok(if interrupted {
+        ExitCode::from(130)
+    } else if every_planner_found_a_path {
         ExitCode::SUCCESS
-    } else if let Some(Err(e)) = records.first().map(|r| &r.run.result).filter(|_| detail) {
+    } else if let Some(Err(e)) = first_records.first().map(|r| &r.run.result).filter(|_| detail) {
         exit_code_for(e)
     } else {
         ExitCode::from(1)
     })
 }
 
-/// The best run of each planner (shortest, then fewest turns), in the order planned.
-fn best_runs(records: &[RunRecord]) -> Vec<crate::pictures::PlannedPath> {
-    let mut best: Vec<(&str, &PlanOutcome)> = Vec::new();
-    for r in records {
-        let Ok(o) = &r.run.result else { continue };
-        match best.iter_mut().find(|(p, _)| *p == r.planner) {
-            Some((_, b)) => {
-                if o.length_m < b.length_m || (o.length_m == b.length_m && o.turns < b.turns) {
-                    *b = o;
-                }
-            }
-            None => best.push((&r.planner, o)),
-        }
+/// Whether `a` is a better run than `b`: a path against none, else shorter, then fewer turns.
+fn is_better(a: &RunRecord, b: &RunRecord) -> bool {
+    match (&a.run.result, &b.run.result) {
+        (Ok(_), Err(_)) => true,
+        (Ok(x), Ok(y)) => x.length_m < y.length_m || (x.length_m == y.length_m && x.turns < y.turns),
+        _ => false,
     }
-    best.into_iter()
-        .map(|(p, o)| crate::pictures::PlannedPath {
-            planner: p.to_string(),
-            length_m: o.length_m,
-            turns: o.turns,
-            cells: o.path.clone(),
+}
+
+/// The best run of each planner with a path (shortest, then fewest turns), in the order of
+/// `planners`.
+fn best_runs(
+    planners: &[Box<dyn antnav_planners::Planner>],
+    best: &[RunRecord],
+) -> Vec<crate::pictures::PlannedPath> {
+    planners
+        .iter()
+        .filter_map(|p| best.iter().find(|b| b.planner == p.name()))
+        .filter_map(|r| {
+            let o = r.run.result.as_ref().ok()?;
+            Some(crate::pictures::PlannedPath {
+                planner: r.planner.clone(),
+                length_m: o.length_m,
+                turns: o.turns,
+                cells: o.path.clone(),
+            })
         })
         .collect()
 }

@@ -489,3 +489,46 @@ fn a_closed_stdout_ends_the_command_quietly() {
         assert_eq!(o.status.code(), Some(0), "{args:?}: {e}");
     }
 }
+
+/// A run count nobody means (`--runs 100000000` grew memory until the kernel killed it) is
+/// refused at once with the range.
+#[test]
+fn absurd_run_counts_are_refused_before_planning() {
+    let map = fixture("runs", "walled.txt", WALLED);
+    let o = plan(
+        map.to_str().unwrap(),
+        &["--start", "0,0", "--goal", "4,0", "--runs", "100000000"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("--runs 100000000") && e.contains("1 to 100000"), "{e}");
+}
+
+/// Ctrl-C stops `plan` between runs (and a colony between iterations): the runs that finished
+/// are reported and the exit code is 130.
+#[test]
+fn ctrl_c_stops_plan_and_reports_the_runs_done() {
+    use std::process::{Command, Stdio};
+    let map = common::repo("worlds/sim4_20x20.txt");
+    let child = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "plan", "--map", &map, "--start", "0.5,19.5", "--goal", "19.5,0.5", "--planner",
+            "ieaco", "--runs", "100000",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    assert!(e.contains("interrupted") && e.contains("of 100000 runs"), "{e}");
+    let table = common::text(&o.stdout);
+    assert!(table.contains("ieaco"), "{table}");
+}

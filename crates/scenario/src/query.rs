@@ -11,7 +11,6 @@ use std::time::Instant;
 
 use antnav_grid::path::traced_cells;
 use antnav_grid::{DiagonalRule, DistanceField, GridCoord, OccupancyGrid};
-use antnav_metrics::summary::{RunSample, RunSummary};
 use antnav_metrics::{MetricsConfig, PathMetrics};
 use antnav_planners::{
     PlanError, PlanObserver, PlanOutcome, PlanRequest, Planner, RequestError, validate_request,
@@ -156,11 +155,3 @@ pub fn clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The paper's table columns over `runs` of `planner` (see [`RunSummary`]).
-pub fn summarise(planner: &str, runs: &[PlanRun], optimum_m: Option<f64>) -> RunSummary {
-    let samples: Vec<RunSample> = runs
-        .iter()
-        .map(|r| RunSample::of(&r.result, r.compute_time_s))
-        .collect();
-    RunSummary::from_samples(planner, &samples, optimum_m)
-}
