@@ -284,6 +284,23 @@ pub fn exit_code_for(e: &PlanError) -> ExitCode {
     }
 }
 
+/// The warning for obstacles of the metric map `map` inflated by less than `robot`'s
+/// circumscribed radius (`None` when they are not).
+pub fn thin_inflation_warning(
+    map: &std::path::Path,
+    inflation_m: f64,
+    robot: &antnav_robot::DiffDriveModel,
+) -> Option<String> {
+    let radius_m = robot.footprint.circumscribed_radius_m;
+    (inflation_m < radius_m).then(|| {
+        format!(
+            "{} is a metric map and obstacles are inflated by {inflation_m:.3} m, less than {}'s radius {radius_m:.3} m: the path may pass closer to obstacles than the robot fits (leave out --inflate-m to inflate by the robot)",
+            map.display(),
+            robot.name
+        )
+    })
+}
+
 /// Whether runs of `planner` depend on the seed (the registry's row says).
 fn seeded(planner: &str) -> bool {
     registry::planner(planner).is_ok_and(|row| row.seeded)
@@ -380,13 +397,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             why: "unit grid: not inflated".into(),
         },
     };
-    if kind.is_metric() && inflation.radius_m < robot_radius_m {
-        eprintln!(
-            "warning: {} is a metric map and obstacles are inflated by {:.3} m, less than {}'s radius {robot_radius_m:.3} m: the path may pass closer to obstacles than the robot fits (leave out --inflate-m to inflate by the robot)",
-            args.map.display(),
-            inflation.radius_m,
-            robot.name
-        );
+    if kind.is_metric()
+        && let Some(w) = thin_inflation_warning(&args.map, inflation.radius_m, &robot)
+    {
+        eprintln!("warning: {w}");
     }
     for note in &split.notes {
         eprintln!("note: {note}");
@@ -505,7 +519,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         let mut samples = Vec::with_capacity(args.runs);
         for r in 0..args.runs {
             if cancelled() {
-                summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
+                summaries.push(RunSummary::from_samples(
+                    planner.name(),
+                    &samples,
+                    optimum_m,
+                ));
                 break 'planners;
             }
             progress.set_message(format!("{} run {}/{}", planner.name(), r + 1, args.runs));
@@ -541,8 +559,17 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 progress.finish_and_clear();
                 bail!("--planner {}: {e}", planner.name());
             }
-            if run.result.as_ref().err().is_some_and(PlanError::is_cancelled) {
-                summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
+            if run
+                .result
+                .as_ref()
+                .err()
+                .is_some_and(PlanError::is_cancelled)
+            {
+                summaries.push(RunSummary::from_samples(
+                    planner.name(),
+                    &samples,
+                    optimum_m,
+                ));
                 break 'planners;
             }
             let scored = match &run.result {
@@ -559,7 +586,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             if args.format == Format::Json {
                 run_values.push(run_json(&record, r, seed, &grid));
             }
-            let better = match best_records.iter().position(|b| b.planner == record.planner) {
+            let better = match best_records
+                .iter()
+                .position(|b| b.planner == record.planner)
+            {
                 None => true,
                 Some(i) => is_better(&record, &best_records[i]),
             };
@@ -571,7 +601,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 first_records.push(record);
             }
         }
-        summaries.push(RunSummary::from_samples(planner.name(), &samples, optimum_m));
+        summaries.push(RunSummary::from_samples(
+            planner.name(),
+            &samples,
+            optimum_m,
+        ));
     }
     progress.finish_and_clear();
     let interrupted = cancelled();
@@ -650,7 +684,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         ExitCode::from(130)
     } else if every_planner_found_a_path {
         ExitCode::SUCCESS
-    } else if let Some(Err(e)) = first_records.first().map(|r| &r.run.result).filter(|_| detail) {
+    } else if let Some(Err(e)) = first_records
+        .first()
+        .map(|r| &r.run.result)
+        .filter(|_| detail)
+    {
         exit_code_for(e)
     } else {
         ExitCode::from(1)
@@ -661,7 +699,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 fn is_better(a: &RunRecord, b: &RunRecord) -> bool {
     match (&a.run.result, &b.run.result) {
         (Ok(_), Err(_)) => true,
-        (Ok(x), Ok(y)) => x.length_m < y.length_m || (x.length_m == y.length_m && x.turns < y.turns),
+        (Ok(x), Ok(y)) => {
+            x.length_m < y.length_m || (x.length_m == y.length_m && x.turns < y.turns)
+        }
         _ => false,
     }
 }

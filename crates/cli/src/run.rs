@@ -138,6 +138,12 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     };
     let world = load_world(&world_path, args.cell_size_m)?;
     let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    if let Some(r) = args.inflate_m
+        && let Some(w) = crate::plan::thin_inflation_warning(&world_path, r, &robot)
+    {
+        eprintln!("warning: {w}");
+    }
+    let robot_radius_m = robot.footprint.circumscribed_radius_m;
     let mut spec = RunSpec::new(world, robot, start.0, goal.0, &args.planner);
     spec.start_yaw_rad = start.1;
     spec.goal_yaw_rad = goal.1;
@@ -204,6 +210,14 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         Format::Json => outln!("{}", serde_json::to_string_pretty(&output.result)?),
         Format::Text => print_text(&spec, &world_path, &output)?,
     }
+    if matches!(output.result.outcome, Outcome::Stalled | Outcome::Collision)
+        && output.inflation_radius_m < robot_radius_m
+    {
+        eprintln!(
+            "note: obstacles were inflated by {:.3} m, less than the robot's radius {robot_radius_m:.3} m, so the plan runs closer to obstacles than the robot fits and the tracker's collision check (or the obstacle) stopped it; leave out --inflate-m to inflate by the robot",
+            output.inflation_radius_m
+        );
+    }
     Ok(match output.result.outcome {
         Outcome::Reached => ExitCode::SUCCESS,
         // The shell's code for a process ended by SIGINT.
@@ -213,7 +227,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
 }
 
 fn opt(v: Option<f64>, digits: usize, unit: &str) -> String {
-    v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$} {unit}"))
+    v.map_or_else(
+        || "-".to_string(),
+        |x| format!("{x:.digits$} {unit}").trim_end().to_string(),
+    )
 }
 
 /// The text report.
@@ -246,18 +263,37 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) -> 
         out.limits.max_angular_vel_radps
     );
     outln!("outcome          {} ({})", r.outcome, out.detail);
-    if let Some(p) = &out.processed {
+    let (Some(p), Some(planned_m)) = (&out.processed, r.planned_length_m) else {
+        // Nothing was planned, so nothing was driven: no executed figures to show.
         outln!(
-            "planned          {} cells, {:.3} m, {} turns; after {}: {:.3} m, {} turns, min clearance {:.3} m",
-            out.planned_world_m.len(),
-            p.before.length_m,
-            p.before.turns,
-            p.mode,
-            p.after.length_m,
-            p.after.turns,
-            p.after.min_clearance_m
+            "executed         nothing ({}); the footprint's clearance where the robot stands is {:.3} m",
+            if r.outcome == Outcome::Cancelled {
+                "cancelled while planning"
+            } else {
+                "no path"
+            },
+            r.min_clearance_m
         );
-    }
+        outln!("compute          planning {:.4} s", r.planning_time_s);
+        return Ok(());
+    };
+    // One planned length: the path the tracker follows, as in the JSON, the report and the
+    // recording; the planner's grid path and the post-processed cell-centre path are named
+    // as what they are.
+    outln!(
+        "planned          {planned_m:.3} m, {} turns, min clearance {:.3} m: the path the tracker follows ({}, from the exact start to the exact goal)",
+        p.after.turns,
+        p.after.min_clearance_m,
+        p.mode
+    );
+    outln!(
+        "                 planner's grid path {} cells, {:.3} m, {} turns; after {} between cell centres {:.3} m",
+        out.planned_world_m.len(),
+        p.before.length_m,
+        p.before.turns,
+        p.mode,
+        p.after.length_m
+    );
     outln!(
         "executed         {:.3} m, {} turns, min footprint clearance {:.3} m, {} contact steps",
         r.executed_length_m,

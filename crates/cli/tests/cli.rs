@@ -501,7 +501,10 @@ fn absurd_run_counts_are_refused_before_planning() {
     );
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
-    assert!(e.contains("--runs 100000000") && e.contains("1 to 100000"), "{e}");
+    assert!(
+        e.contains("--runs 100000000") && e.contains("1 to 100000"),
+        "{e}"
+    );
 }
 
 /// Ctrl-C stops `plan` between runs (and a colony between iterations): the runs that finished
@@ -512,8 +515,17 @@ fn ctrl_c_stops_plan_and_reports_the_runs_done() {
     let map = common::repo("worlds/sim4_20x20.txt");
     let child = Command::new(env!("CARGO_BIN_EXE_antnav"))
         .args([
-            "plan", "--map", &map, "--start", "0.5,19.5", "--goal", "19.5,0.5", "--planner",
-            "ieaco", "--runs", "100000",
+            "plan",
+            "--map",
+            &map,
+            "--start",
+            "0.5,19.5",
+            "--goal",
+            "19.5,0.5",
+            "--planner",
+            "ieaco",
+            "--runs",
+            "100000",
         ])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -528,7 +540,10 @@ fn ctrl_c_stops_plan_and_reports_the_runs_done() {
     let o = child.wait_with_output().unwrap();
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{e}");
-    assert!(e.contains("interrupted") && e.contains("of 100000 runs"), "{e}");
+    assert!(
+        e.contains("interrupted") && e.contains("of 100000 runs"),
+        "{e}"
+    );
     let table = common::text(&o.stdout);
     assert!(table.contains("ieaco"), "{table}");
 }

@@ -238,3 +238,118 @@ fn ctrl_c_ends_a_recorded_run_with_a_finished_file_and_exit_130() {
         .collect();
     assert_eq!(names, vec!["run.mcap".to_string()]);
 }
+
+/// The number after "planned" in the text (the first figure of its line).
+fn planned_in_text(text: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("planned"))
+        .unwrap_or_else(|| panic!("no planned line in {text}"));
+    line.split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{line}"))
+}
+
+/// One run has one planned length: the text's is the JSON's (the path the tracker follows,
+/// from the exact start to the exact goal), not the cell-centre path's.
+#[test]
+fn text_and_json_give_the_same_planned_length() {
+    let args = [
+        "--start",
+        "0.3,0.3,0deg",
+        "--goal",
+        "2.2,2.2",
+        "--planner",
+        "astar",
+    ];
+    let text = run(&args);
+    assert_eq!(text.status.code(), Some(0), "{}", stderr(&text));
+    let mut with_json = args.to_vec();
+    with_json.extend(["--format", "json"]);
+    let json = run(&with_json);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let planned_m = v["planned_length_m"].as_f64().unwrap();
+    let shown = planned_in_text(&common::text(&text.stdout));
+    assert!(
+        (shown - planned_m).abs() < 0.0005,
+        "text says {shown} m, JSON {planned_m} m"
+    );
+}
+
+/// `--inflate-m` below the robot's radius warns before the run, and a run that then stalls
+/// says why.
+#[test]
+fn thin_inflation_warns_and_the_stall_it_causes_is_explained() {
+    let office = repo("worlds/office_10x8.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "run",
+            "--world",
+            &office,
+            "--start",
+            "0.6,2.8",
+            "--goal",
+            "8.8,7.25",
+            "--planner",
+            "astar",
+            "--inflate-m",
+            "0.1",
+        ])
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert!(
+        e.contains("warning:") && e.contains("inflated by 0.100 m, less than"),
+        "{e}"
+    );
+    let text = common::text(&o.stdout);
+    // On this pair the thin inflation lets the plan hug a door post: the tracker stops.
+    assert!(
+        text.contains("outcome          stalled") || text.contains("outcome          collision"),
+        "{text}"
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        e.contains("note: obstacles were inflated by 0.100 m"),
+        "{e}"
+    );
+}
+
+/// A run cancelled while planning prints that nothing was driven, not an executed clearance.
+#[test]
+fn a_run_cancelled_while_planning_says_nothing_was_driven() {
+    let lab = repo("worlds/lab_2p5m.toml");
+    let child = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "run",
+            "--world",
+            &lab,
+            "--start",
+            "0.3,0.3",
+            "--goal",
+            "2.2,2.2",
+            "--planner",
+            "ieaco",
+            "--set",
+            "iterations=1000000",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let text = common::text(&o.stdout);
+    assert!(
+        text.contains("nothing (cancelled while planning)"),
+        "{text}"
+    );
+    assert!(!text.contains("min footprint clearance"), "{text}");
+}

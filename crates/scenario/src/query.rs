@@ -154,4 +154,3 @@ pub fn clearance_m(path: &[GridCoord], distance: &DistanceField) -> f64 {
         .map(|c| distance.distance_m(c))
         .fold(f64::INFINITY, f64::min)
 }
-
