@@ -29,7 +29,7 @@ struct Trace {
 }
 
 impl PlanObserver for Trace {
-    fn wants_pheromone(&self) -> bool {
+    fn wants_pheromone(&self, _iteration: usize) -> bool {
         false
     }
 

@@ -592,8 +592,8 @@ impl PlanObserver for OnFineMap<'_> {
         });
     }
 
-    fn wants_pheromone(&self) -> bool {
-        self.observer.wants_pheromone()
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        self.observer.wants_pheromone(iteration)
     }
 }
 

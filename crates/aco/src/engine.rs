@@ -200,7 +200,6 @@ pub(crate) fn run_counting(
     let key = ChaCha8Rng::seed_from_u64(seed).get_seed();
     let pool: Mutex<Vec<AntScratch>> = Mutex::new(Vec::new());
     let resolution_m = grid.resolution_m();
-    let wants_pheromone = observer.wants_pheromone();
     // `a` of the p-best rule (only that rule reads it; a pass over every cell on large maps).
     let mean_choices = match config.tau_min_rule {
         TauMinRule::PBest => topo.mean_allowed_moves(),
@@ -534,7 +533,7 @@ pub(crate) fn run_counting(
         let iteration_best_path =
             iteration_best.map(|(ant, _)| to_coords(&topo, &walks[ant].cells));
         let best_path = best.as_ref().map(|b| to_coords(&topo, &b.cells));
-        let pheromone = wants_pheromone.then(|| field.per_cell(&topo));
+        let pheromone = observer.wants_pheromone(k).then(|| field.per_cell(&topo));
         observer.on_iteration(&IterationSnapshot {
             stats: &stats,
             iteration_best_path: iteration_best_path.as_deref(),

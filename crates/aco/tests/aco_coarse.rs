@@ -285,3 +285,38 @@ fn observers_see_the_coarse_colony_on_the_fine_map() {
     }
     assert_eq!(seen.pheromone_lengths, vec![g.len(); 10]);
 }
+
+/// Asks for the pheromone field of every third iteration only, and notes which iterations
+/// carried one.
+#[derive(Default)]
+struct EveryThird {
+    with_pheromone: Vec<usize>,
+}
+
+impl antnav_plan::PlanObserver for EveryThird {
+    fn on_iteration(&mut self, snapshot: &antnav_plan::IterationSnapshot<'_>) {
+        if snapshot.pheromone_per_cell.is_some() {
+            self.with_pheromone.push(snapshot.stats.iteration);
+        }
+    }
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        iteration % 3 == 1
+    }
+}
+
+/// The pheromone field (a pass over the map) is built only for the iterations an observer
+/// asks for: a recorder keeping every fifth field no longer pays for all of them.
+#[test]
+fn the_pheromone_field_is_built_only_for_the_iterations_asked_for() {
+    let g = map(96, 80, 15, 16, 1);
+    let (s, t) = free_corners(&g, DiagonalRule::NoCornerCutting);
+    let request = PlanRequest::new(&g, s, t);
+    for settings in [
+        vec![],
+        vec![("coarse", "auto"), ("coarse-max-cells", "900")],
+    ] {
+        let mut seen = EveryThird::default();
+        planner(&settings).plan(&request, 2, &mut seen).unwrap();
+        assert_eq!(seen.with_pheromone, vec![1, 4, 7, 10], "{settings:?}");
+    }
+}

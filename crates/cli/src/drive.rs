@@ -34,8 +34,9 @@ pub struct DriveArgs {
     /// cells become obstacles), or a grid map (`.map`, 0/1 matrix: blocks of `--cell-size-m`).
     #[arg(long)]
     world: PathBuf,
-    /// Cell size of a grid map given as `--world`, m.
-    #[arg(long, default_value_t = 1.0)]
+    /// Side of one cell of a grid map (`.map`, 0/1 matrix) given as `--world`, m; ROS maps use
+    /// their resolution. Default: 1 m, as `antnav plan` reads such maps.
+    #[arg(long, default_value_t = crate::maps::UNIT_CELL_M)]
     cell_size_m: f64,
     /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
     /// Default: the TurtleBot3 Burger of robots/, built in (as `plan` and `run`).

@@ -6,6 +6,11 @@ use antnav_grid::OccupancyGrid;
 use antnav_grid::io::{matrix, movingai, ros};
 use anyhow::Result;
 
+/// The side of a unit-grid cell (0/1 matrix, MovingAI `.map`), m, for every command: `plan`
+/// reads such maps with 1 m cells (the paper's coordinates), and `run` and `drive` build their
+/// worlds with the same cells by default, so one X,Y names one place in all three.
+pub const UNIT_CELL_M: f64 = matrix::MATRIX_RESOLUTION_M;
+
 /// What kind of map a file is, by its extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MapKind {

@@ -133,9 +133,9 @@ impl antnav_planners::PlanObserver for RecordPlan<'_> {
         use antnav_scenario::RunObserver;
         self.observer.on_plan_iteration(snapshot, self.grid);
     }
-    fn wants_pheromone(&self) -> bool {
+    fn wants_pheromone(&self, iteration: usize) -> bool {
         use antnav_scenario::RunObserver;
-        self.observer.wants_pheromone()
+        self.observer.wants_pheromone(iteration)
     }
 }
 

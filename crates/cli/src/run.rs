@@ -33,9 +33,9 @@ pub struct RunArgs {
     /// its world.
     #[arg(long)]
     world: Option<PathBuf>,
-    /// Side of one grid-map cell in the driven world, m (grid maps only; ROS maps use their
-    /// resolution).
-    #[arg(long, default_value_t = 0.5)]
+    /// Side of one cell of a grid map (`.map`, 0/1 matrix) given as `--world`, m; ROS maps use
+    /// their resolution. Default: 1 m, as `antnav plan` reads such maps.
+    #[arg(long, default_value_t = crate::maps::UNIT_CELL_M)]
     cell_size_m: f64,
     /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
     /// Default: the TurtleBot3 Burger of robots/, built in.

@@ -353,3 +353,50 @@ fn a_run_cancelled_while_planning_says_nothing_was_driven() {
     );
     assert!(!text.contains("min footprint clearance"), "{text}");
 }
+
+/// `run` builds a unit grid's world with the 1 m cells `plan` and `drive` read it with, so a
+/// point names the same place in all three (it used 0.5 m cells, so this goal at x 4.5 m lay
+/// outside the 2.5 m world).
+#[test]
+fn unit_grids_have_one_cell_size_in_every_command() {
+    let dir = std::env::temp_dir().join(format!("antnav-run-unit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let map = dir.join("walled.txt");
+    std::fs::write(
+        &map,
+        "0 0 0 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n0 0 1 0 0\n",
+    )
+    .unwrap();
+    let map = map.to_str().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "run",
+            "--world",
+            map,
+            "--start",
+            "0.5,4.5,0deg",
+            "--goal",
+            "4.5,4.5",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "reached");
+    let d = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "drive", "--world", map, "--start", "4.5,4.5", "--cmd", "0,0", "--for", "0.1",
+            "--format", "json",
+        ])
+        .output()
+        .unwrap();
+    // The same goal point is free in drive's world.
+    assert_eq!(d.status.code(), Some(0), "{}", stderr(&d));
+    let v: serde_json::Value = serde_json::from_slice(&d.stdout).unwrap();
+    assert!(
+        (v["end"]["x_m"].as_f64().unwrap() - 4.5).abs() < 1e-3,
+        "{v}"
+    );
+}

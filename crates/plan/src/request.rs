@@ -260,9 +260,12 @@ pub trait PlanObserver {
         let _ = snapshot;
     }
 
-    /// Whether snapshots should carry the pheromone field (building it costs a pass over the
-    /// map per iteration). Default: true.
-    fn wants_pheromone(&self) -> bool {
+    /// Whether the snapshot of iteration `iteration` (numbered from 1, as
+    /// [`IterationStats::iteration`]) should carry the pheromone field: building it costs a
+    /// pass over the map, so a recorder that keeps every N-th field asks for those only.
+    /// Default: true.
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        let _ = iteration;
         true
     }
 }
@@ -272,7 +275,7 @@ pub trait PlanObserver {
 pub struct NoopObserver;
 
 impl PlanObserver for NoopObserver {
-    fn wants_pheromone(&self) -> bool {
+    fn wants_pheromone(&self, _iteration: usize) -> bool {
         false
     }
 }

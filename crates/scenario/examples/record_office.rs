@@ -95,8 +95,8 @@ fn to_world(grid: &OccupancyGrid, cells: &[GridCoord]) -> Vec<Point2<f64>> {
 }
 
 impl PlanObserver for Forward<'_> {
-    fn wants_pheromone(&self) -> bool {
-        self.wants_any_pheromone
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        self.wants_any_pheromone && self.rec.wants_pheromone(iteration.saturating_sub(1))
     }
 
     fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {

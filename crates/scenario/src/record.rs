@@ -126,8 +126,9 @@ impl RunObserver for RecordingObserver {
         self.keep(r);
     }
 
-    fn wants_pheromone(&self) -> bool {
-        self.wants_pheromone
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        // The recorder numbers iterations from 0.
+        self.wants_pheromone && self.recorder.wants_pheromone(iteration.saturating_sub(1))
     }
 
     fn on_paths(

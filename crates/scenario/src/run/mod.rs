@@ -61,8 +61,10 @@ pub trait RunObserver {
     fn on_plan_iteration(&mut self, snapshot: &IterationSnapshot<'_>, grid: &OccupancyGrid) {
         let _ = (snapshot, grid);
     }
-    /// Whether colony snapshots should carry the pheromone field.
-    fn wants_pheromone(&self) -> bool {
+    /// Whether the colony snapshot of iteration `iteration` (from 1) should carry the
+    /// pheromone field.
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        let _ = iteration;
         false
     }
     /// The planned path (cell centres) and the post-processed path the tracker follows, world
@@ -106,8 +108,8 @@ impl PlanObserver for PlanForward<'_> {
     fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {
         self.observer.on_plan_iteration(snapshot, self.grid);
     }
-    fn wants_pheromone(&self) -> bool {
-        self.observer.wants_pheromone()
+    fn wants_pheromone(&self, iteration: usize) -> bool {
+        self.observer.wants_pheromone(iteration)
     }
 }
 

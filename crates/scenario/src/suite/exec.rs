@@ -57,7 +57,7 @@ impl PlanObserver for Curve {
     fn on_iteration(&mut self, snapshot: &IterationSnapshot<'_>) {
         self.0.push(snapshot.stats.best_so_far_length_m);
     }
-    fn wants_pheromone(&self) -> bool {
+    fn wants_pheromone(&self, _iteration: usize) -> bool {
         false
     }
 }
