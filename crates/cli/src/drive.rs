@@ -38,10 +38,9 @@ pub struct DriveArgs {
     /// their resolution. Default: 1 m, as `antnav plan` reads such maps.
     #[arg(long, default_value_t = crate::maps::UNIT_CELL_M)]
     cell_size_m: f64,
-    /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
-    /// Default: the TurtleBot3 Burger of robots/, built in (as `plan` and `run`).
-    #[arg(long)]
-    robot: Option<PathBuf>,
+    /// The robot: `--robot FILE.urdf`, `--motors PRESET|FILE`.
+    #[command(flatten)]
+    robot: crate::robot::RobotArgs,
     /// Constant command `V,OMEGA`: forward speed m/s, yaw rate rad/s. Beyond what the motors
     /// reach the robot drives at its limit, with a warning.
     #[arg(
@@ -303,7 +302,7 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
         );
     }
     let world = crate::maps::load_world(&args.world, args.cell_size_m)?;
-    let model = crate::robot::load_robot(args.robot.as_deref())?;
+    let model = args.robot.load()?;
     let (v_max, w_max) = (
         model.max_linear_speed_m_s(),
         model.max_angular_speed_rad_s(),
@@ -375,6 +374,7 @@ fn simulate(args: &DriveArgs) -> Result<Report> {
         world: display_name(&args.world),
         world_shapes: world,
         robot: args
+            .robot
             .robot
             .as_deref()
             .map_or_else(|| "TurtleBot3 Burger (built in)".into(), display_name),
@@ -707,7 +707,7 @@ mod tests {
             cell_size_m: 1.0,
             csv: None,
             svg: None,
-            robot: None,
+            robot: crate::robot::RobotArgs::default(),
             cmd: cmd.map(str::to_owned),
             script,
             for_s: for_s.to_owned(),
@@ -790,7 +790,7 @@ mod tests {
             err(args("worlds/absent.toml", Some("0.2,0"), None, "1", None)).contains("absent.toml")
         );
         let mut no_robot = args(office, Some("0.2,0"), None, "1", None);
-        no_robot.robot = Some(repo("robots/absent.urdf"));
+        no_robot.robot.robot = Some(repo("robots/absent.urdf"));
         assert!(err(no_robot).contains("absent.urdf"));
         assert!(err(args(office, Some("0.2"), None, "1", None)).starts_with("--cmd `0.2`"));
         assert!(err(args(office, Some("0.2,0"), None, "-3", None)).starts_with("--for `-3`"));

@@ -64,6 +64,7 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
             path.display()
         );
     }
+    refuse_non_maps(path, &ext)?;
     Ok(match ext.as_str() {
         "map" => movingai::read_map(path)?,
         "yaml" | "yml" => ros::read_map_yaml(path)?,
@@ -78,6 +79,7 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid> {
 /// `worlds/*_blocks.toml` worlds are built from the paper's unit grids).
 pub fn load_world(path: &Path, cell_size_m: f64) -> Result<antnav_world::World> {
     let ext = extension(path);
+    refuse_non_maps(path, &ext)?;
     Ok(match ext.as_str() {
         "toml" => antnav_world::World::from_file(path)?,
         "yaml" | "yml" => {
@@ -90,6 +92,56 @@ pub fn load_world(path: &Path, cell_size_m: f64) -> Result<antnav_world::World> 
             antnav_world::World::from_grid(&grid, cell_size_m)?
         }
     })
+}
+
+/// The files of the map or world at `path` with their media types, for a recording's
+/// attachments: a ROS map's YAML and its image; a world file and, when it has a `[ros_map]`,
+/// that map's YAML and image; a grid map's text.
+pub fn input_files(path: &Path) -> Result<Vec<(std::path::PathBuf, &'static str)>> {
+    let image_type = |p: &Path| match extension(p).as_str() {
+        "pgm" => "image/x-portable-graymap",
+        "png" => "image/png",
+        _ => "application/octet-stream",
+    };
+    Ok(match extension(path).as_str() {
+        "yaml" | "yml" => {
+            let image = ros::image_of(path)?;
+            let t = image_type(&image);
+            vec![(path.to_path_buf(), "application/yaml"), (image, t)]
+        }
+        "toml" => {
+            let mut files = vec![(path.to_path_buf(), "application/toml")];
+            let more = antnav_world::World::referenced_files(path)?;
+            if let [yaml, image] = more.as_slice() {
+                files.push((yaml.clone(), "application/yaml"));
+                files.push((image.clone(), image_type(image)));
+            }
+            files
+        }
+        _ => vec![(path.to_path_buf(), "text/plain")],
+    })
+}
+
+/// Refuses files that are no map before a map reader misreads them: robot descriptions by
+/// their extension, and XML by its first character (the 0/1 matrix reader would report
+/// `expected 0 or 1, found "<?xml"`).
+fn refuse_non_maps(path: &Path, ext: &str) -> Result<()> {
+    if matches!(ext, "urdf" | "xacro" | "sdf") {
+        anyhow::bail!(
+            "{}: a robot description, not a map; a robot goes to --robot, a map or world to --map/--world (.toml world, ROS map_server .yaml, MovingAI .map, 0/1 matrix .txt)",
+            path.display()
+        );
+    }
+    if !matches!(ext, "toml" | "yaml" | "yml" | "map")
+        && let Ok(bytes) = std::fs::read(path)
+        && bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
+    {
+        anyhow::bail!(
+            "{}: XML, not a map (a 0/1 matrix has rows of 0 and 1); a URDF goes to --robot",
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 /// The lower-case extension of `path` (empty when it has none).

@@ -102,11 +102,9 @@ pub struct PlanArgs {
     /// on unit grids (`.txt`, `.map`): none.
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     inflate_m: Option<f64>,
-    /// Robot URDF (motors from `<stem>.motors.toml` beside it): its radius sets the default
-    /// inflation on metric maps, its energy constants (calibrated on the simulated robot) score
-    /// E and R (Eq. 24–31) and `ieaco-r`'s ranking. Default: the TurtleBot3 Burger, built in.
-    #[arg(long)]
-    robot: Option<PathBuf>,
+    /// The robot: `--robot FILE.urdf`, `--motors PRESET|FILE`.
+    #[command(flatten)]
+    robot: crate::robot::RobotArgs,
     /// Safety radius R_s of Eq. 20–23, m. Default: 0.5 (Table 5) on unit grids, the robot's
     /// circumscribed radius plus one cell on metric maps.
     #[arg(long)]
@@ -378,7 +376,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let split = crate::overrides::split(&args.planner, &args.set)?;
     let kind = MapKind::of(&args.map);
     let map = load_grid(&args.map)?;
-    let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    let robot = args.robot.load()?;
     let robot_radius_m = robot.footprint.circumscribed_radius_m;
     let inflation = match args.inflate_m {
         Some(r) => Inflation {
@@ -480,8 +478,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 "--record and --rerun record one planner's single run: give one --planner and --runs 1"
             );
         }
-        let files = vec![(args.map.as_path(), "text/plain")];
-        let meta = crate::record::meta(Some(args.seed), &files, args.robot.as_deref())?;
+        let files = crate::maps::input_files(&args.map)?;
+        let meta = crate::record::meta(Some(args.seed), &files, &args.robot)?;
         args.recording.open(&meta)?.map(|recorder| {
             let mut observer = antnav_scenario::RecordingObserver::new(
                 recorder,

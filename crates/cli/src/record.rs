@@ -99,36 +99,21 @@ fn open_rerun(path: &Path, _options: &RecordOptions) -> Result<Box<dyn Recorder>
 }
 
 /// Meta data of a recording: the command line, the version, the seed and the input files (the
-/// robot's URDF and motor sidecar: the file given, or the built-in Burger's text).
+/// robot's URDF and motor constants: the files given, or the built-in Burger's text).
 pub fn meta(
     seed: Option<u64>,
-    files: &[(&Path, &str)],
-    robot: Option<&Path>,
+    files: &[(PathBuf, &str)],
+    robot: &crate::robot::RobotArgs,
 ) -> Result<RecordMeta> {
-    let mut attachments = Vec::new();
-    match robot {
-        Some(urdf) => {
-            let sidecar = antnav_robot::motor_sidecar_path(urdf);
-            for (path, media_type) in [(urdf, "application/xml"), (&sidecar, "application/toml")] {
-                let data =
-                    std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-                attachments.push(Attachment {
-                    name: path.display().to_string(),
-                    media_type: media_type.to_string(),
-                    data,
-                });
-            }
-        }
-        None => {
-            for (name, media_type, text) in crate::robot::built_in_files() {
-                attachments.push(Attachment {
-                    name: name.to_string(),
-                    media_type: media_type.to_string(),
-                    data: text.as_bytes().to_vec(),
-                });
-            }
-        }
-    }
+    let mut attachments: Vec<Attachment> = robot
+        .files()?
+        .into_iter()
+        .map(|(name, media_type, data)| Attachment {
+            name,
+            media_type: media_type.to_string(),
+            data,
+        })
+        .collect();
     for (path, media_type) in files {
         let data = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
         attachments.push(Attachment {

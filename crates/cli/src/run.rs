@@ -37,10 +37,9 @@ pub struct RunArgs {
     /// their resolution. Default: 1 m, as `antnav plan` reads such maps.
     #[arg(long, default_value_t = crate::maps::UNIT_CELL_M)]
     cell_size_m: f64,
-    /// Robot URDF; its motor constants are read from `<stem>.motors.toml` next to it.
-    /// Default: the TurtleBot3 Burger of robots/, built in.
-    #[arg(long)]
-    robot: Option<PathBuf>,
+    /// The robot: `--robot FILE.urdf`, `--motors PRESET|FILE`.
+    #[command(flatten)]
+    robot: crate::robot::RobotArgs,
     /// Start pose `X,Y[,YAW]`: world frame, m; YAW with its unit, `90deg` or `1.57rad`.
     /// Without YAW the robot starts facing its path.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "pair")]
@@ -137,7 +136,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
     };
     let world = load_world(&world_path, args.cell_size_m)?;
-    let robot = crate::robot::load_robot(args.robot.as_deref())?;
+    let robot = args.robot.load()?;
     if let Some(r) = args.inflate_m
         && let Some(w) = crate::plan::thin_inflation_warning(&world_path, r, &robot)
     {
@@ -175,13 +174,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         .context("installing the Ctrl-C handler")?;
     spec.cancel = Some(cancel);
     // Recorders are created before the run, so a bad output path fails before anything runs.
-    let files: Vec<(&std::path::Path, &str)> = vec![(world_path.as_path(), "application/toml")];
+    let files = crate::maps::input_files(&world_path)?;
     let recorder = if args.recording.any() {
-        args.recording.open(&crate::record::meta(
-            Some(args.seed),
-            &files,
-            args.robot.as_deref(),
-        )?)?
+        args.recording
+            .open(&crate::record::meta(Some(args.seed), &files, &args.robot)?)?
     } else {
         None
     };

@@ -46,7 +46,7 @@ fn prepared(file: &std::path::Path, runs: Option<usize>, record: bool) -> Result
             s.record = true;
         }
     }
-    let robot = crate::robot::load_robot(None)?;
+    let robot = crate::robot::load_robot(None, None)?;
     Ok(prepare(suite, &robot, runs)?)
 }
 

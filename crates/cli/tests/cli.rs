@@ -547,3 +547,42 @@ fn ctrl_c_stops_plan_and_reports_the_runs_done() {
     let table = common::text(&o.stdout);
     assert!(table.contains("ieaco"), "{table}");
 }
+
+/// A recording of a ROS map carries the map's YAML as YAML and its PGM image (it attached the
+/// YAML as application/toml and left the image out); a world file with a `[ros_map]` carries
+/// both too.
+#[test]
+fn recordings_attach_a_ros_maps_yaml_and_image() {
+    let dir = std::env::temp_dir().join(format!("antnav-cli-{}-attach", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (map, start, goal) in [
+        ("worlds/maps/lab_scan.yaml", "0.3,0.9", "1.5,0.9"),
+        ("worlds/lab_scan_map.toml", "0.3,0.9", "1.5,0.9"),
+    ] {
+        let out = dir.join("plan.mcap");
+        let o = plan(
+            &common::repo(map),
+            &[
+                "--start",
+                start,
+                "--goal",
+                goal,
+                "--planner",
+                "astar",
+                "--record",
+                out.to_str().unwrap(),
+                "--inflate-m",
+                "0",
+            ],
+        );
+        assert!(o.status.success(), "{map}: {}", stderr(&o));
+        let bytes = std::fs::read(&out).unwrap();
+        let has = |s: &str| bytes.windows(s.len()).any(|w| w == s.as_bytes());
+        assert!(has("application/yaml") && has("lab_scan.yaml"), "{map}");
+        assert!(
+            has("image/x-portable-graymap") && has("lab_scan.pgm"),
+            "{map}"
+        );
+        assert!(!has("lab_scan.yaml\u{0}application/toml"), "{map}");
+    }
+}

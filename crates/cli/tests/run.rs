@@ -400,3 +400,84 @@ fn unit_grids_have_one_cell_size_in_every_command() {
         "{v}"
     );
 }
+
+/// Files in the wrong flag are named for what they are: a URDF as --world, a Nav2 YAML as
+/// --robot (it used to complain about a missing motors file).
+#[test]
+fn a_robot_as_world_and_a_nav2_yaml_as_robot_are_named_for_what_they_are() {
+    let burger = repo("robots/turtlebot3_burger.urdf");
+    let o = Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args(["run", "--world", &burger, "--start", "1,1", "--goal", "2,2"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("a robot description, not a map") && !e.contains("expected 0 or 1"),
+        "{e}"
+    );
+    let dir = std::env::temp_dir().join(format!("antnav-run-nav2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let nav2 = dir.join("burger.yaml");
+    std::fs::write(
+        &nav2,
+        "controller_server:\n  ros__parameters:\n    FollowPath:\n      desired_linear_vel: 0.2\n",
+    )
+    .unwrap();
+    let o = run(&[
+        "--start",
+        "0.3,0.3",
+        "--goal",
+        "2.2,2.2",
+        "--robot",
+        nav2.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("not a URDF") && e.contains("parameter YAML"),
+        "{e}"
+    );
+    assert!(!e.contains("motors.toml"), "{e}");
+}
+
+/// A URDF without its sidecar: the message says what to do in one step, and `--motors` with a
+/// preset then drives it.
+#[test]
+fn a_urdf_without_motors_says_what_to_do_and_a_preset_drives_it() {
+    let dir = std::env::temp_dir().join(format!("antnav-run-motors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("turtlebot3_waffle_pi.urdf");
+    std::fs::copy(repo("robots/turtlebot3_waffle_pi.urdf"), &urdf).unwrap();
+    let office = repo("worlds/office_10x8.toml");
+    let args = [
+        "run",
+        "--world",
+        &office,
+        "--start",
+        "0.6,2.8",
+        "--goal",
+        "8.8,7.3",
+        "--robot",
+        urdf.to_str().unwrap(),
+    ];
+    let antnav = |a: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_antnav"))
+            .args(a)
+            .output()
+            .unwrap()
+    };
+    let o = antnav(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--motors xm430-w210") && e.contains("[motor]"),
+        "{e}"
+    );
+    let mut with = args.to_vec();
+    with.extend(["--motors", "xm430-w210", "--format", "json"]);
+    let o = antnav(&with);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "reached");
+}

@@ -13,6 +13,44 @@ pub enum RobotError {
         /// The OS error (in the message, not repeated as a source).
         error: std::io::Error,
     },
+    /// The file given as a robot is not XML at all (a Nav2 YAML, a TOML sidecar, ...).
+    #[error("{path}: not a URDF (an XML <robot> description): {what}; pass the robot's .urdf")]
+    NotUrdf {
+        /// The file.
+        path: PathBuf,
+        /// What it looks like instead.
+        what: String,
+    },
+    /// The URDF still holds xacro expressions this loader does not expand.
+    #[error(
+        "{urdf}: uses the xacro expression `{expression}`; expand it first (`xacro {urdf} > robot.urdf`) and pass the result"
+    )]
+    Xacro {
+        /// The URDF's name.
+        urdf: String,
+        /// The first expression left.
+        expression: String,
+    },
+    /// No motor constants: no sidecar beside the URDF and none named.
+    #[error(
+        "{urdf}: no motor constants for its wheel servos. antnav simulates the wheel motors (torque, current, speed) from a motor file, looked for beside the URDF as {sidecar}, which does not exist. In one step: add `--motors xl430-w250` (TurtleBot3 Burger) or `--motors xm430-w210` (Waffle, Waffle Pi), or `--motors FILE`; or save this template as {sidecar} and edit it to your servos:\n\n{template}"
+    )]
+    NoMotors {
+        /// The URDF's name.
+        urdf: String,
+        /// Where the sidecar was looked for.
+        sidecar: PathBuf,
+        /// A sidecar template (the XL430-W250's figures).
+        template: String,
+    },
+    /// `--motors NAME` names neither a preset nor a file.
+    #[error("motors `{name}`: neither a preset ({presets}) nor a file that exists")]
+    UnknownMotors {
+        /// What was given.
+        name: String,
+        /// The preset names, comma separated.
+        presets: String,
+    },
     /// The URDF text is not well-formed XML or not a URDF `<robot>`.
     #[error("{urdf}: not a readable URDF: {message}")]
     Urdf {
@@ -49,6 +87,17 @@ pub enum RobotError {
         urdf: String,
         /// The one joint found.
         joint: String,
+    },
+    /// The robot steers its wheels (an Ackermann or steered-wheel base): a differential-drive
+    /// model would turn it on the spot, which it cannot do.
+    #[error(
+        "{urdf}: not a differential drive: steering joints {joints} turn wheels about a vertical axis (an Ackermann or steered-wheel base); antnav simulates and tracks differential-drive robots only (two coaxial driven wheels, e.g. TurtleBot3)"
+    )]
+    Steered {
+        /// The URDF's name.
+        urdf: String,
+        /// The steering joints, comma separated.
+        joints: String,
     },
     /// Two or more candidate wheel joints, but no pair with a common axle line.
     #[error("{urdf}: wheel joints {joints} do not share an axis: {detail}")]

@@ -16,7 +16,9 @@ mod motor;
 
 pub use electronics::{BaselineLoad, Electronics};
 pub use error::RobotError;
-pub use load::{load_electronics, load_motor_constants, load_urdf_file, motor_sidecar_path};
+pub use load::{
+    Motors, load_electronics, load_motor_constants, load_robot, load_urdf_file, motor_sidecar_path,
+};
 pub use model::{
     DiffDriveModel, Footprint, LEFT_WHEEL_JOINT, RIGHT_WHEEL_JOINT, Wheel, WheelLimits, WheelSpeeds,
 };

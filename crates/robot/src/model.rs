@@ -24,6 +24,8 @@ const CIRCLE_SAMPLES: usize = 32;
 const AXIS_PARALLEL_SIN: f64 = 0.01;
 /// The axle must be along base y within this cosine.
 const AXLE_LATERAL_COS: f64 = 0.99;
+/// A joint steers when its axis is vertical within this cosine (about 8°).
+const STEER_VERTICAL_COS: f64 = 0.99;
 /// Allowed disagreement between the collision radius and the axle height: this fraction of the
 /// radius or 2 mm, whichever is larger.
 const RADIUS_TOLERANCE_FRACTION: f64 = 0.05;
@@ -469,12 +471,57 @@ fn joint_axis_in_parent(joint: &urdf_rs::Joint) -> Vector3<f64> {
     if norm > 0.0 { axis / norm } else { axis }
 }
 
+/// The joints that steer a wheel: revolute or continuous about a vertical axis (in their
+/// parent's frame), with a continuous joint (the wheel) below them.
+fn steering_joints(robot: &urdf_rs::Robot) -> Vec<&urdf_rs::Joint> {
+    let below_has_wheel = |link: &str| {
+        let mut stack = vec![link.to_owned()];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(l) = stack.pop() {
+            if !seen.insert(l.clone()) {
+                continue;
+            }
+            for j in robot.joints.iter().filter(|j| j.parent.link == l) {
+                if j.joint_type == urdf_rs::JointType::Continuous
+                    && joint_axis_in_parent(j).z.abs() < STEER_VERTICAL_COS
+                {
+                    return true;
+                }
+                stack.push(j.child.link.clone());
+            }
+        }
+        false
+    };
+    robot
+        .joints
+        .iter()
+        .filter(|j| {
+            matches!(
+                j.joint_type,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous
+            ) && joint_axis_in_parent(j).z.abs() >= STEER_VERTICAL_COS
+                && below_has_wheel(&j.child.link)
+        })
+        .collect()
+}
+
 /// Picks the two wheel joints: by name, else as the one coaxial pair of continuous joints on a
 /// common parent (preferring a parent named `base_link`). Returns (left, right), left at larger y.
 fn find_wheel_joints<'r>(
     robot: &'r urdf_rs::Robot,
     urdf_name: &str,
 ) -> Result<(&'r urdf_rs::Joint, &'r urdf_rs::Joint), RobotError> {
+    let steering = steering_joints(robot);
+    if !steering.is_empty() {
+        return Err(RobotError::Steered {
+            urdf: urdf_name.to_owned(),
+            joints: steering
+                .iter()
+                .map(|j| format!("`{}`", j.name))
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
     let by_name = |name: &str| robot.joints.iter().find(|j| j.name == name);
     if let (Some(left), Some(right)) = (by_name(LEFT_WHEEL_JOINT), by_name(RIGHT_WHEEL_JOINT)) {
         if left.parent.link != right.parent.link {

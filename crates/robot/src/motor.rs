@@ -119,6 +119,100 @@ impl MotorConstants {
         }
     }
 
+    /// The XM430-W210-T of the TurtleBot3 Waffle and Waffle Pi at 11.1 V: the same numbers as
+    /// `robots/turtlebot3_waffle_pi.motors.toml`.
+    ///
+    /// Published (ROBOTIS e-manual, TurtleBot3 appendix "DYNAMIXEL", XM430-W210 column): stall
+    /// torque 2.7 N·m at 11.1 V and 2.1 A, no-load speed 70 rpm at 11.1 V, gear ratio 212.6:1,
+    /// standby current 40 mA. Assumed as for the XL430 (no published figure): the gear
+    /// friction, scaled with the stall torque (τ_c = 0.1 N·m, b_v = 0.011 N·m·s/rad: a no-load
+    /// winding current of 0.133 A, 6.5 % of stall); the rotor inertia, 1e-7 kg·m² (its coreless
+    /// rotor is lighter than the XL430's cored one, not heavier); the profile acceleration. The PI
+    /// gains follow the XL430's design rule (zero on the back-EMF pole, ~25 rad/s bandwidth) for
+    /// a Waffle Pi wheel: R = 5.388 Ω, k_t = 1.359 N·m/A, J ≈ 5.5e-3 kg·m² at the wheel give
+    /// k_p = 25·R·J / k_t = 0.545 V·s/rad and k_i = k_p·b/J = 36.5 V/rad.
+    pub fn xm430_w210_t() -> Self {
+        Self {
+            model: "Dynamixel XM430-W210-T".to_owned(),
+            supply_voltage_v: 11.1,
+            stall_torque_n_m: 2.7,
+            stall_current_a: 2.1,
+            // 70 rpm = 70 * 2 pi / 60 rad/s.
+            no_load_speed_rad_s: 7.330,
+            standby_current_a: 0.040,
+            gear_ratio: 212.6,
+            rotor_inertia_kg_m2: 1.0e-7,
+            gear_coulomb_friction_n_m: 0.1,
+            gear_viscous_friction_n_m_s_per_rad: 0.011,
+            velocity_kp_v_per_rad_s: 0.545,
+            velocity_ki_v_per_rad: 36.5,
+            profile_acceleration_rad_s2: 75.0,
+        }
+    }
+
+    /// The built-in motor presets `--motors` takes by name: `(name, constants, what uses it)`.
+    pub fn presets() -> [(&'static str, Self, &'static str); 2] {
+        [
+            (
+                "xl430-w250",
+                Self::xl430_w250_t(),
+                "Dynamixel XL430-W250-T at 11.1 V: the TurtleBot3 Burger's wheels",
+            ),
+            (
+                "xm430-w210",
+                Self::xm430_w210_t(),
+                "Dynamixel XM430-W210-T at 11.1 V: the TurtleBot3 Waffle's and Waffle Pi's wheels",
+            ),
+        ]
+    }
+
+    /// The preset called `name` (see [`MotorConstants::presets`]).
+    pub fn preset(name: &str) -> Option<Self> {
+        Self::presets()
+            .into_iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|(_, c, _)| c)
+    }
+
+    /// These constants as a motor sidecar file's text (the `[motor]` and
+    /// `[velocity_controller]` tables [`MotorConstants::from_toml_str`] reads), each field with
+    /// its unit: a template to edit for another servo.
+    pub fn to_sidecar_toml(&self) -> String {
+        format!(
+            r#"# Motor constants of the wheel servos, at the gearbox output shaft, for antnav.
+[motor]
+model = "{model}"
+supply_voltage_v = {u}           # the supply the figures below are published at, V
+stall_torque_n_m = {ts}          # N m, at that supply
+stall_current_a = {is}           # A, at that supply (standby included)
+no_load_speed_rad_s = {w0}       # rad/s (rpm * 2 pi / 60)
+standby_current_a = {i0}         # A, idle electronics
+gear_ratio = {g}
+rotor_inertia_kg_m2 = {j}        # at the motor shaft (rarely published: an estimate)
+gear_coulomb_friction_n_m = {tc} # rarely published: an estimate
+gear_viscous_friction_n_m_s_per_rad = {bv}
+
+[velocity_controller]
+kp_v_per_rad_s = {kp}            # PI from wheel-speed error to motor voltage
+ki_v_per_rad = {ki}
+profile_acceleration_rad_s2 = {a} # set-point ramp at the wheel
+"#,
+            model = self.model,
+            u = self.supply_voltage_v,
+            ts = self.stall_torque_n_m,
+            is = self.stall_current_a,
+            w0 = self.no_load_speed_rad_s,
+            i0 = self.standby_current_a,
+            g = self.gear_ratio,
+            j = self.rotor_inertia_kg_m2,
+            tc = self.gear_coulomb_friction_n_m,
+            bv = self.gear_viscous_friction_n_m_s_per_rad,
+            kp = self.velocity_kp_v_per_rad_s,
+            ki = self.velocity_ki_v_per_rad,
+            a = self.profile_acceleration_rad_s2,
+        )
+    }
+
     /// Parses a motor sidecar file's text. `file` names it in errors.
     ///
     /// Expected fields: `[motor]` `model`, `supply_voltage_v`, `stall_torque_n_m`,
@@ -403,6 +497,13 @@ mod tests {
     }
 
     #[test]
+    fn waffle_pi_sidecar_matches_the_built_in_xm430() {
+        let text = include_str!("../../../robots/turtlebot3_waffle_pi.motors.toml");
+        let parsed = MotorConstants::from_toml_str(text, "turtlebot3_waffle_pi.motors.toml");
+        assert_eq!(parsed.ok(), Some(MotorConstants::xm430_w210_t()));
+    }
+
+    #[test]
     fn fitted_constants_reproduce_the_datasheet() {
         let motor = DcMotor::from_constants(&MotorConstants::xl430_w250_t());
         // By hand: winding stall current 1.3 − 0.052 = 1.248 A; k_t = (1.4 + 0.05)/1.248;
@@ -428,6 +529,38 @@ mod tests {
         let (i, v) = motor.steady_current_and_voltage(0.01, 3.0);
         assert!((i - (0.01 + 0.05 + 0.021) / kt).abs() < 1e-12);
         assert!((v - (r * i + ke * 3.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn presets_round_trip_through_the_sidecar_template() {
+        for (name, constants, _) in MotorConstants::presets() {
+            let text = constants.to_sidecar_toml();
+            let parsed = MotorConstants::from_toml_str(&text, name)
+                .unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+            assert_eq!(parsed, constants, "{name}");
+            assert_eq!(MotorConstants::preset(name), Some(constants));
+        }
+        assert_eq!(MotorConstants::preset("xl430"), None);
+    }
+
+    #[test]
+    fn the_xm430_preset_reproduces_its_published_figures() {
+        let motor = DcMotor::from_constants(&MotorConstants::xm430_w210_t());
+        assert!((motor.resistance_ohm - 11.1 / 2.06).abs() < 1e-12);
+        assert!((motor.torque_constant_n_m_per_a - 2.8 / 2.06).abs() < 1e-12);
+        // Stall 2.7 N m at 2.1 A, no load at 70 rpm, all at 11.1 V.
+        assert!((motor.motor_torque_n_m(11.1, 0.0) - 0.1 - 2.7).abs() < 1e-12);
+        assert!((motor.current_a(11.1, 0.0) + 0.040 - 2.1).abs() < 1e-12);
+        assert!(motor.torque_n_m(11.1, 7.330).abs() < 1e-12);
+        // The PI zero sits on the back-EMF pole of a Waffle Pi wheel (J = 5.52e-3 kg m^2).
+        let c = MotorConstants::xm430_w210_t();
+        let j = 1.0e-7 * 212.6f64.powi(2) + 2.07e-5 + 0.9 * 0.033f64.powi(2);
+        let b = motor.damping_n_m_s_per_rad();
+        let zero = c.velocity_ki_v_per_rad / c.velocity_kp_v_per_rad_s;
+        assert!((zero - b / j).abs() / (b / j) < 0.01, "{zero} vs {}", b / j);
+        let bandwidth = c.velocity_kp_v_per_rad_s * motor.torque_constant_n_m_per_a
+            / (motor.resistance_ohm * j);
+        assert!((bandwidth - 25.0).abs() < 0.5, "{bandwidth}");
     }
 
     #[test]

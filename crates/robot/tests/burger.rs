@@ -287,10 +287,83 @@ fn missing_sidecar_and_urdf_files_name_the_path() {
     assert!(written.is_ok());
     let msg = message(load_urdf_file(&urdf));
     assert!(
-        msg.starts_with("cannot read ") && msg.contains("lonely.motors.toml"),
+        msg.contains("no motor constants") && msg.contains("lonely.motors.toml"),
         "{msg}"
     );
     let msg = message(load_urdf_file(&dir.join("absent.urdf")));
     assert!(msg.contains("absent.urdf"), "{msg}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An Ackermann base: rear wheels on base_link (coaxial, so they alone would pass as a
+/// differential drive), front wheels on knuckles that steer about z.
+const ACKERMANN: &str = r#"<robot name="car">
+  <link name="base_link">
+    <collision><geometry><box size="0.4 0.2 0.1"/></geometry></collision>
+    <inertial><mass value="3"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0.05"/></inertial>
+  </link>
+  <link name="rear_left"><collision><geometry><cylinder radius="0.05" length="0.03"/></geometry></collision></link>
+  <link name="rear_right"><collision><geometry><cylinder radius="0.05" length="0.03"/></geometry></collision></link>
+  <link name="knuckle_left"/>
+  <link name="knuckle_right"/>
+  <link name="front_left"><collision><geometry><cylinder radius="0.05" length="0.03"/></geometry></collision></link>
+  <link name="front_right"><collision><geometry><cylinder radius="0.05" length="0.03"/></geometry></collision></link>
+  <joint name="rear_left_wheel" type="continuous"><parent link="base_link"/><child link="rear_left"/><origin xyz="-0.15 0.12 0" rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="rear_right_wheel" type="continuous"><parent link="base_link"/><child link="rear_right"/><origin xyz="-0.15 -0.12 0" rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="steer_left" type="revolute"><parent link="base_link"/><child link="knuckle_left"/><origin xyz="0.15 0.12 0"/><axis xyz="0 0 1"/><limit lower="-0.6" upper="0.6" effort="1" velocity="1"/></joint>
+  <joint name="steer_right" type="revolute"><parent link="base_link"/><child link="knuckle_right"/><origin xyz="0.15 -0.12 0"/><axis xyz="0 0 1"/><limit lower="-0.6" upper="0.6" effort="1" velocity="1"/></joint>
+  <joint name="front_left_wheel" type="continuous"><parent link="knuckle_left"/><child link="front_left"/><origin rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="front_right_wheel" type="continuous"><parent link="knuckle_right"/><child link="front_right"/><origin rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+</robot>"#;
+
+/// A steered (Ackermann) robot is refused with the reason, not driven as a differential
+/// drive that turns on the spot.
+#[test]
+fn a_steered_robot_is_refused_with_the_reason() {
+    let msg = message(load(ACKERMANN));
+    assert!(
+        msg.starts_with("test.urdf: not a differential drive"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("`steer_left`") && msg.contains("`steer_right`"),
+        "{msg}"
+    );
+    assert!(msg.contains("Ackermann"), "{msg}");
+    // Without its steering joints (front wheels fixed) the same base would pass: the refusal
+    // is about the steering.
+    let fixed = ACKERMANN
+        .replace(
+            r#"name="steer_left" type="revolute""#,
+            r#"name="steer_left" type="fixed""#,
+        )
+        .replace(
+            r#"name="steer_right" type="revolute""#,
+            r#"name="steer_right" type="fixed""#,
+        );
+    let m = load(&fixed).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.left_wheel.joint, "rear_left_wheel");
+}
+
+/// Our Waffle Pi (robots/turtlebot3_waffle_pi.urdf with its sidecar): ROBOTIS's geometry, the
+/// XM430-W210's motors, and a footprint that reaches the base box's rear corners.
+#[test]
+fn the_waffle_pi_of_robots_loads_with_its_figures() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/turtlebot3_waffle_pi.urdf");
+    let m = load_urdf_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert!((m.wheel_separation_m - 0.288).abs() < 1e-12);
+    assert_eq!(m.wheel_radius_m, 0.033);
+    assert_eq!(m.motor, MotorConstants::xm430_w210_t());
+    let corner = (0.197f64.powi(2) + 0.133f64.powi(2)).sqrt();
+    assert!(
+        (m.footprint.circumscribed_radius_m - corner).abs() < 2e-3,
+        "{}",
+        m.footprint.circumscribed_radius_m
+    );
+    assert!((m.mass_kg - 1.554).abs() < 0.002, "{}", m.mass_kg);
+    // 70 rpm at the 0.033 m wheel, less what the load takes: below the 0.26 m/s spec figure.
+    let v = m.max_linear_speed_m_s();
+    assert!(v > 0.2 && v < 0.2419, "{v}");
+    assert_eq!(m.electronics.parts.len(), 4);
 }

@@ -1,8 +1,8 @@
 //! Recording a run: a [`RunObserver`] that feeds an `antnav-record` [`Recorder`] (MCAP, Rerun or
 //! both) with the grids, the colony's iterations, the paths, every command and physics step, and
 //! the result. Recording only observes: a recorded run's result is the run's result. The
-//! recorded `/metrics` leave out the wall-clock fields (they are 0), so the same run and seed
-//! give a byte-identical MCAP file.
+//! recorded `/metrics` leave out the wall-clock fields (and say so in `wall_clock_left_out`),
+//! so the same run and seed give a byte-identical MCAP file.
 
 use antnav_grid::OccupancyGrid;
 use antnav_planners::IterationSnapshot;
@@ -219,12 +219,53 @@ impl RunObserver for RecordingObserver {
         let executed = std::mem::take(&mut self.executed_world_m);
         let r = self.recorder.path(PathKind::Executed, t, &executed);
         self.keep(r);
-        // Without the wall-clock fields, so the same run gives a byte-identical recording.
-        let json = match serde_json::to_value(result.without_timing()) {
-            Ok(v) => v,
+        let json = match serde_json::to_value(result) {
+            Ok(v) => metrics_json(v),
             Err(e) => serde_json::json!({ "error": e.to_string() }),
         };
         let r = self.recorder.metrics(t, &json);
         self.keep(r);
+    }
+}
+
+/// The wall-clock fields of a [`RunResult`]: they differ between two runs of the same input.
+pub const WALL_CLOCK_FIELDS: [&str; 2] = ["planning_time_s", "sim_wall_time_s"];
+
+/// The `/metrics` message of a result's JSON: without [`WALL_CLOCK_FIELDS`] (so the same run
+/// gives a byte-identical recording), with a note that names them and where they are.
+fn metrics_json(mut v: serde_json::Value) -> serde_json::Value {
+    if let Some(map) = v.as_object_mut() {
+        for key in WALL_CLOCK_FIELDS {
+            map.remove(key);
+        }
+        map.insert(
+            "wall_clock_left_out".into(),
+            serde_json::json!(format!(
+                "{} are wall-clock times, left out so a recording of the same run is byte-identical; `antnav run --format json` prints them",
+                WALL_CLOCK_FIELDS.join(" and ")
+            )),
+        );
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recorded_metrics_leave_out_the_wall_clock_and_say_so() {
+        let v = metrics_json(serde_json::json!({
+            "outcome": "reached",
+            "planning_time_s": 0.25,
+            "sim_wall_time_s": 1.5,
+        }));
+        assert_eq!(v["outcome"], "reached");
+        assert!(v.get("planning_time_s").is_none() && v.get("sim_wall_time_s").is_none());
+        let note = v["wall_clock_left_out"].as_str().unwrap_or_default();
+        assert!(
+            note.contains("planning_time_s") && note.contains("byte-identical"),
+            "{note}"
+        );
     }
 }

@@ -579,6 +579,30 @@ impl World {
         World::from_toml_str(&text, &file)
     }
 
+    /// The files a world file reads besides itself: the YAML and the image of its `[ros_map]`,
+    /// if it has one (for a recording's attachments). The file is parsed as by
+    /// [`World::from_file`], so the same errors name the same fields.
+    pub fn referenced_files(path: &Path) -> Result<Vec<PathBuf>, WorldError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|error| WorldError::Io {
+            file: file.clone(),
+            error,
+        })?;
+        let loader = Loader {
+            file: &file,
+            text: &text,
+            base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        };
+        let raw: RawWorld = toml::from_str(&text).map_err(|e| loader.toml_error(&e))?;
+        let Some(map) = &raw.ros_map else {
+            return Ok(Vec::new());
+        };
+        let yaml = loader.resolve(map.get_ref().yaml.get_ref());
+        let image = antnav_grid::io::ros::image_of(&yaml)
+            .map_err(|e| loader.map_file(&map.get_ref().yaml, "ros_map.yaml", e))?;
+        Ok(vec![yaml, image])
+    }
+
     /// Parses world-file text; `source_name` names it in errors, and relative map paths are
     /// resolved against `source_name`'s directory when it is read as a path (the current
     /// directory when it has none).

@@ -643,6 +643,13 @@ pub fn read_map_yaml(path: &Path) -> Result<OccupancyGrid, MapError> {
 
 /// The image path of a YAML at `yaml_path`: `image` itself when absolute, else relative to the
 /// YAML's folder.
+/// The image file a map_server YAML names (resolved against the YAML's folder), read from
+/// the YAML; the image itself is not read.
+pub fn image_of(yaml_path: &Path) -> Result<PathBuf, MapError> {
+    let meta = parse_map_yaml(&read_text(yaml_path)?, &yaml_path.display().to_string())?;
+    Ok(image_path(yaml_path, &meta.image))
+}
+
 fn image_path(yaml_path: &Path, image: &str) -> PathBuf {
     let image = Path::new(image);
     if image.is_absolute() {
