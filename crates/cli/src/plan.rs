@@ -267,12 +267,6 @@ fn endpoint_json(grid: &OccupancyGrid, e: &Endpoint) -> Value {
     v
 }
 
-/// Splits `--set` values into per-planner override lists for one planner (`antnav run`).
-pub fn overrides_for_one(planner: &str, set: &[String]) -> Result<Vec<(String, String)>> {
-    let split = crate::overrides::split(&[planner.to_string()], set)?;
-    Ok(split.per_planner.into_iter().next().unwrap_or_default())
-}
-
 /// Exit code for a planning error: 1 when no path could be found, 2 for bad input.
 pub fn exit_code_for(e: &PlanError) -> ExitCode {
     if e.is_bad_input() {
@@ -962,9 +956,8 @@ fn print_detail(
     if let Some(m) = record.scored.as_ref().map(|s| &s.metrics) {
         if m.dangerous_points == 0 {
             outln!(
-                "safety S       no dangerous point (every path cell at least R_s = {:.3} m from obstacles; Eq. 22 then gives S = {:.1} m, in the JSON)",
-                safety.safety_radius_m,
-                m.safety
+                "safety S       no dangerous point: every path cell at least R_s = {:.3} m from obstacles (Eq. 22's S then only measures how far; its value is in the JSON)",
+                safety.safety_radius_m
             );
         } else {
             outln!(

@@ -53,9 +53,10 @@ pub struct RunArgs {
     /// Name of the pair in `--pairs` to drive.
     #[arg(long, requires = "pairs", conflicts_with_all = ["start", "goal"])]
     pair: Option<String>,
-    /// Planner (see `antnav planners`).
-    #[arg(long, default_value = "astar")]
-    planner: String,
+    /// Planners, comma-separated (see `antnav planners`): each plans and drives the same pair,
+    /// and one table compares them.
+    #[arg(long, value_delimiter = ',', default_value = "astar")]
+    planner: Vec<String>,
     /// Seed of the planner.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -143,11 +144,17 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         eprintln!("warning: {w}");
     }
     let robot_radius_m = robot.footprint.circumscribed_radius_m;
-    let mut spec = RunSpec::new(world, robot, start.0, goal.0, &args.planner);
+    let split = crate::overrides::split(&args.planner, &args.set)?;
+    for note in &split.notes {
+        eprintln!("note: {note}");
+    }
+    if args.recording.any() && args.planner.len() != 1 {
+        bail!("--record and --rerun record one run: give one --planner");
+    }
+    let mut spec = RunSpec::new(world, robot, start.0, goal.0, &args.planner[0]);
     spec.start_yaw_rad = start.1;
     spec.goal_yaw_rad = goal.1;
     spec.seed = args.seed;
-    spec.overrides = crate::plan::overrides_for_one(&args.planner, &args.set)?;
     for item in &args.tracker {
         let Some((k, v)) = item.split_once('=') else {
             bail!("--tracker `{item}`: expected NAME=VALUE");
@@ -181,45 +188,199 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     } else {
         None
     };
-    let spinner = crate::progress::spinner("planning, then driving in the simulator");
-    let output = match recorder {
-        None => antnav_scenario::run(&spec, &mut NoopRunObserver),
-        Some(recorder) => {
-            let mut observer = antnav_scenario::RecordingObserver::new(
-                recorder,
-                &spec.robot,
-                args.recording.pheromone_every > 0,
-            );
-            let output = antnav_scenario::run(&spec, &mut observer);
-            // A run that could not start leaves no recording: the unfinished recorder removes
-            // its temporary file when dropped.
-            if output.is_ok() {
-                observer.finish().context("finishing the recording")?;
+    let mut runs: Vec<(RunSpec, RunOutput)> = Vec::new();
+    let mut recorder = recorder;
+    for (name, overrides) in args.planner.iter().zip(&split.per_planner) {
+        if spec
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+        {
+            break;
+        }
+        let mut one = spec.clone();
+        one.planner = name.clone();
+        one.overrides = overrides.clone();
+        let spinner =
+            crate::progress::spinner(&format!("{name}: planning, then driving in the simulator"));
+        let output = match recorder.take() {
+            None => antnav_scenario::run(&one, &mut NoopRunObserver),
+            Some(recorder) => {
+                let mut observer = antnav_scenario::RecordingObserver::new(
+                    recorder,
+                    &one.robot,
+                    args.recording.pheromone_every > 0,
+                );
+                let output = antnav_scenario::run(&one, &mut observer);
+                // A run that could not start leaves no recording: the unfinished recorder
+                // removes its temporary file when dropped.
+                if output.is_ok() {
+                    observer.finish().context("finishing the recording")?;
+                }
+                output
             }
-            output
+        }
+        .with_context(|| format!("antnav run on {}", world_path.display()));
+        spinner.finish_and_clear();
+        runs.push((one, output?));
+    }
+    match (args.format, runs.as_slice()) {
+        (Format::Json, [(one, output)]) => {
+            outln!(
+                "{}",
+                serde_json::to_string_pretty(&run_json(one, &world_path, output))?
+            )
+        }
+        (Format::Json, _) => {
+            let all: Vec<serde_json::Value> = runs
+                .iter()
+                .map(|(one, output)| run_json(one, &world_path, output))
+                .collect();
+            outln!("{}", serde_json::to_string_pretty(&all)?)
+        }
+        (Format::Text, [(one, output)]) => print_text(one, &world_path, output)?,
+        (Format::Text, _) => print_table(&spec, &world_path, &runs)?,
+    }
+    for (_, output) in &runs {
+        if matches!(output.result.outcome, Outcome::Stalled | Outcome::Collision)
+            && output.inflation_radius_m < robot_radius_m
+        {
+            eprintln!(
+                "note: obstacles were inflated by {:.3} m, less than the robot's radius {robot_radius_m:.3} m, so the plan runs closer to obstacles than the robot fits and the tracker's collision check (or the obstacle) stopped it; leave out --inflate-m to inflate by the robot",
+                output.inflation_radius_m
+            );
+            break;
         }
     }
-    .with_context(|| format!("antnav run on {}", world_path.display()));
-    spinner.finish_and_clear();
-    let output = output?;
-    match args.format {
-        Format::Json => outln!("{}", serde_json::to_string_pretty(&output.result)?),
-        Format::Text => print_text(&spec, &world_path, &output)?,
-    }
-    if matches!(output.result.outcome, Outcome::Stalled | Outcome::Collision)
-        && output.inflation_radius_m < robot_radius_m
-    {
-        eprintln!(
-            "note: obstacles were inflated by {:.3} m, less than the robot's radius {robot_radius_m:.3} m, so the plan runs closer to obstacles than the robot fits and the tracker's collision check (or the obstacle) stopped it; leave out --inflate-m to inflate by the robot",
-            output.inflation_radius_m
+    let outcomes: Vec<Outcome> = runs.iter().map(|(_, o)| o.result.outcome).collect();
+    Ok(
+        if outcomes.contains(&Outcome::Cancelled) || runs.len() < args.planner.len() {
+            // The shell's code for a process ended by SIGINT.
+            ExitCode::from(130)
+        } else if outcomes.iter().all(|o| *o == Outcome::Reached) {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}
+
+/// Physics steps between two executed samples of the JSON (200 Hz → 10 Hz).
+const JSON_TRAJECTORY_EVERY: usize = 20;
+
+/// The JSON of one run: the result's keys (as before, so scripts keep working), the query it
+/// answered and the paths, planned and executed.
+fn run_json(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) -> serde_json::Value {
+    let mut v = serde_json::to_value(&out.result).unwrap_or_default();
+    let pose = |p: [f64; 2], yaw: Option<f64>| serde_json::json!({"x_m": p[0], "y_m": p[1], "yaw_rad": yaw});
+    let last = out.trajectory.len().saturating_sub(1);
+    let executed: Vec<[f64; 4]> = out
+        .trajectory
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % JSON_TRAJECTORY_EVERY == 0 || *i == last)
+        .map(|(_, s)| [s.time_s, s.x_m, s.y_m, s.yaw_rad])
+        .collect();
+    if let Some(map) = v.as_object_mut() {
+        map.insert(
+            "query".into(),
+            serde_json::json!({
+                "planner": spec.planner,
+                "overrides": spec.overrides,
+                "seed": spec.seed,
+                "world": world_path.display().to_string(),
+                "world_name": spec.world.name,
+                "robot": spec.robot.name,
+                "start": pose(spec.start_m, Some(out.start.rotation.angle())),
+                "goal": pose(spec.goal_m, spec.goal_yaw_rad),
+                "diagonal": spec.diagonal.to_string(),
+                "post_processing": spec.post.to_string(),
+                "inflation_radius_m": out.inflation_radius_m,
+                "energy_basis": spec.energy_basis.to_string(),
+                "frame": "world: x right, y up, m",
+            }),
+        );
+        map.insert(
+            "paths".into(),
+            serde_json::json!({
+                "planned_cells_world_m": out.planned_world_m,
+                "tracked_world_m": out.tracked_world_m,
+                "executed_t_x_y_yaw": executed,
+                "executed_every_s": JSON_TRAJECTORY_EVERY as f64 / spec.sim.physics_hz,
+            }),
         );
     }
-    Ok(match output.result.outcome {
-        Outcome::Reached => ExitCode::SUCCESS,
-        // The shell's code for a process ended by SIGINT.
-        Outcome::Cancelled => ExitCode::from(130),
-        _ => ExitCode::from(1),
-    })
+    v
+}
+
+/// One table of several planners' runs on the same pair.
+fn print_table(
+    spec: &RunSpec,
+    world_path: &std::path::Path,
+    runs: &[(RunSpec, RunOutput)],
+) -> anyhow::Result<()> {
+    outln!(
+        "world {} ({}), robot {}, seed {}, {}, post-processing {}, --energy-basis {}",
+        world_path.display(),
+        spec.world.name,
+        spec.robot.name,
+        spec.seed,
+        spec.diagonal,
+        spec.post,
+        spec.energy_basis
+    );
+    outln!(
+        "start ({:.3}, {:.3}) m  ->  goal ({:.3}, {:.3}) m",
+        spec.start_m[0],
+        spec.start_m[1],
+        spec.goal_m[0],
+        spec.goal_m[1]
+    );
+    outln!(
+        "{:<16} {:<9} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>8} {:>8} {:>9} {:>9}",
+        "planner",
+        "outcome",
+        "plan_s",
+        "raw_m",
+        "raw_t",
+        "planned_m",
+        "turns",
+        "driven_m",
+        "xt_rms_m",
+        "time_s",
+        "E_J",
+        "R_meas"
+    );
+    let f = |v: Option<f64>, d: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"));
+    for (one, out) in runs {
+        let r = &out.result;
+        let p = out.processed.as_ref();
+        outln!(
+            "{:<16} {:<9} {:>8.3} {:>9} {:>6} {:>9} {:>6} {:>9.3} {:>8} {:>8.2} {:>9.3} {:>9}",
+            one.planner,
+            r.outcome.name(),
+            r.planning_time_s,
+            f(p.map(|p| p.before.length_m), 3),
+            p.map_or("-".to_string(), |p| p.before.turns.to_string()),
+            f(r.planned_length_m, 3),
+            r.turns_planned.map_or("-".to_string(), |t| t.to_string()),
+            r.executed_length_m,
+            f(r.cross_track_rms_m, 4),
+            r.travel_time_s,
+            r.energy_j,
+            f(r.r_measured, 4)
+        );
+    }
+    outln!(
+        "  plan_s: planning compute time; raw_m, raw_t: the planner's grid path (cell centres) and its turns;"
+    );
+    outln!(
+        "  planned_m, turns: the post-processed path the tracker follows (exact start to goal); driven_m: executed"
+    );
+    outln!(
+        "  xt_rms_m: cross-track RMS; time_s: travel; E_J: measured energy on the basis above; R_meas: Eq. 31, measured"
+    );
+    Ok(())
 }
 
 fn opt(v: Option<f64>, digits: usize, unit: &str) -> String {
@@ -310,15 +471,41 @@ fn print_text(spec: &RunSpec, world_path: &std::path::Path, out: &RunOutput) -> 
         spec.rotation.max_linear_mps,
         spec.rotation.min_angular_radps
     );
+    // What E counts and what it leaves out, so no figure stands beside it unexplained.
+    let parts = [
+        ("servo motion", r.energy_motion_j, true),
+        (
+            "servo standby",
+            r.energy_standby_j,
+            spec.energy_basis != EnergyScope::Motion,
+        ),
+        (
+            "other electronics",
+            r.energy_baseline_j,
+            spec.energy_basis == EnergyScope::Robot,
+        ),
+    ];
+    let list = |inside: bool| {
+        parts
+            .iter()
+            .filter(|p| p.2 == inside)
+            .map(|p| format!("{} {:.3} J", p.0, p.1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let left_out = list(false);
     outln!(
-        "energy ({})  measured {:.3} J (translating {:.3} J, turning in place {:.3} J); motion {:.3} J, servo standby {:.3} J, other electronics {:.3} J",
-        spec.energy_basis,
+        "energy E         {:.3} J measured, --energy-basis {}: {} (translating {:.3} J, turning in place {:.3} J){}",
         r.energy_j,
+        spec.energy_basis,
+        list(true),
         r.energy_translate_j,
         r.energy_rotate_j,
-        r.energy_motion_j,
-        r.energy_standby_j,
-        r.energy_baseline_j
+        if left_out.is_empty() {
+            String::new()
+        } else {
+            format!("; not in E: {left_out}")
+        }
     );
     outln!(
         "                 analytic (Eq. 24-28, calibrated) {}",

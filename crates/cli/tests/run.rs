@@ -48,7 +48,7 @@ const KEYS: [&str; 24] = [
 ];
 
 #[test]
-fn a_run_prints_exactly_the_result_keys_and_exits_0() {
+fn a_run_prints_the_result_keys_the_query_and_the_paths_and_exits_0() {
     let o = run(&[
         "--start",
         "0.3,0.3,0deg",
@@ -61,12 +61,75 @@ fn a_run_prints_exactly_the_result_keys_and_exits_0() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
     let mut want = KEYS.to_vec();
+    want.extend(["query", "paths"]);
     want.sort_unstable();
     let mut got = keys.clone();
     got.sort_unstable();
     assert_eq!(got, want);
     assert_eq!(v["outcome"], "reached");
     assert_eq!(v["contacts"], 0);
+    // The query: what was asked, with the yaw the run resolved.
+    let q = &v["query"];
+    assert_eq!(q["planner"], "astar");
+    assert!(q["world"].as_str().unwrap().ends_with("lab_2p5m.toml"));
+    assert_eq!(q["robot"], "turtlebot3_burger");
+    assert_eq!(q["start"]["x_m"], 0.3);
+    assert!((q["goal"]["yaw_rad"].as_f64().unwrap() - 1.5708).abs() < 1e-12);
+    // The paths: the tracked polyline runs from the exact start to the exact goal and its
+    // length is planned_length_m; the executed samples start at the start.
+    let p = &v["paths"];
+    let tracked: Vec<[f64; 2]> = serde_json::from_value(p["tracked_world_m"].clone()).unwrap();
+    assert_eq!(tracked[0], [0.3, 0.3]);
+    assert_eq!(tracked[tracked.len() - 1], [2.2, 2.2]);
+    let length: f64 = tracked
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
+        .sum();
+    assert!((length - v["planned_length_m"].as_f64().unwrap()).abs() < 1e-9);
+    assert!(!p["planned_cells_world_m"].as_array().unwrap().is_empty());
+    let executed = p["executed_t_x_y_yaw"].as_array().unwrap();
+    assert!(executed.len() > 10);
+    assert!((executed[0][1].as_f64().unwrap() - 0.3).abs() < 1e-3);
+}
+
+/// `--planner a,b` runs each on the same pair: one table in text, one object per planner in
+/// JSON (it was refused as "unknown planner `astar,theta-star`").
+#[test]
+fn several_planners_run_one_after_another_into_one_table() {
+    let args = [
+        "--start",
+        "0.3,0.3,0deg",
+        "--goal",
+        "2.2,2.2",
+        "--planner",
+        "astar,theta-star",
+    ];
+    let text = run(&args);
+    assert_eq!(text.status.code(), Some(0), "{}", stderr(&text));
+    let t = common::text(&text.stdout);
+    let rows: Vec<&str> = t
+        .lines()
+        .filter(|l| l.starts_with("astar ") || l.starts_with("theta-star "))
+        .collect();
+    assert_eq!(rows.len(), 2, "{t}");
+    assert!(rows.iter().all(|r| r.contains("reached")), "{t}");
+    assert!(
+        t.contains("plan_s") && t.contains("raw_m") && t.contains("planned_m"),
+        "{t}"
+    );
+    let mut with_json = args.to_vec();
+    with_json.extend(["--format", "json"]);
+    let o = run(&with_json);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let runs = v.as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["query"]["planner"], "astar");
+    assert_eq!(runs[1]["query"]["planner"], "theta-star");
+    // The table's planned lengths are the JSON's.
+    for (row, run) in rows.iter().zip(runs) {
+        let planned = format!("{:.3}", run["planned_length_m"].as_f64().unwrap());
+        assert!(row.contains(&planned), "{row} vs {planned}");
+    }
 }
 
 #[test]

@@ -145,6 +145,10 @@ pub struct RunOutput {
     pub planned_world_m: Vec<[f64; 2]>,
     /// Post-processing result (absent for `no_path`).
     pub processed: Option<Processed>,
+    /// The polyline the tracker followed: the post-processed path from the exact start to the
+    /// exact goal, world frame, m (its length is `result.planned_length_m`; empty for
+    /// `no_path`).
+    pub tracked_world_m: Vec<[f64; 2]>,
     /// Every physics step.
     pub trajectory: Vec<TrajectorySample>,
     /// The calibration the analytic terms used.
@@ -237,6 +241,7 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
                 start: start_guess,
                 planned_world_m: Vec::new(),
                 processed: None,
+                tracked_world_m: Vec::new(),
                 trajectory: Vec::new(),
                 calibration: calibrated.calibration,
                 limits: calibrated.limits,
@@ -293,6 +298,7 @@ pub fn run(spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunOutput, 
         start: tracked.start,
         planned_world_m: tracked.planned_world_m,
         processed: Some(tracked.processed),
+        tracked_world_m: tracked.path_m.iter().map(|p| [p.x, p.y]).collect(),
         trajectory: driven.trajectory,
         calibration: calibrated.calibration,
         limits: calibrated.limits,
