@@ -76,7 +76,10 @@ fn a_run_prints_the_result_keys_the_query_and_the_paths_and_exits_0() {
     assert_eq!(q["start"]["x_m"], 0.3);
     let goal_yaw = q["goal"]["yaw_rad"].as_f64().unwrap();
     let given_rad: f64 = "1.5708".parse().unwrap();
-    assert!((goal_yaw - given_rad).abs() < 1e-12, "the yaw as given: {goal_yaw}");
+    assert!(
+        (goal_yaw - given_rad).abs() < 1e-12,
+        "the yaw as given: {goal_yaw}"
+    );
     // The paths: the tracked polyline runs from the exact start to the exact goal and its
     // length is planned_length_m; the executed samples start at the start.
     let p = &v["paths"];

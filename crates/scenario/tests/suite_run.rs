@@ -394,11 +394,43 @@ fn a_driven_run_reaches_its_goal_and_is_plotted() {
     assert!((dt - 0.1).abs() < 1e-9, "{dt}");
     let out = d.join("out");
     write_outputs(&r, &p, &out).expect("writes");
-    for f in ["room-trajectories.svg", "room-speed.svg", "room-power.svg"] {
+    for f in [
+        "room-trajectories.svg",
+        "room-cross-track.svg",
+        "room-speed.svg",
+        "room-power.svg",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     let speed = std::fs::read_to_string(out.join("room-speed.svg")).expect("svg");
     assert!(speed.contains("time (s)") && speed.contains("speed (m/s)"));
+    // Measured (thick) and commanded (thin) speed, both in astar's colour, with the row's
+    // samples: the commanded curve is not the measured one.
+    let c = antnav_scenario::plots::planner_colour("astar");
+    let drawn = antnav_scenario::plots::svg_polylines(&speed, c);
+    assert!(speed.contains("astar measured") && speed.contains("astar commanded"));
+    assert!(drawn.len() >= 2, "{} astar polylines", drawn.len());
+    assert!(
+        drawn
+            .iter()
+            .all(|l| l.len() == row.executed.len() || l.len() == 2)
+    );
+    let commanded: Vec<f64> = row.executed.iter().map(|s| s[5]).collect();
+    let measured: Vec<f64> = row.executed.iter().map(|s| s[3]).collect();
+    assert!(commanded != measured);
+    assert!(
+        commanded
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0 && *v <= 0.23)
+    );
+    // Cross-track: a small distance from the path, never negative.
+    let cross: Vec<f64> = row.executed.iter().map(|s| s[6]).collect();
+    assert!(cross.iter().all(|c| (0.0..0.05).contains(c)), "{cross:?}");
+    // The report opens with a verdict and gives each pair's plots.
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report");
+    let verdict = report.find("## Verdict").expect("a verdict");
+    assert!(verdict < report.find("## room").expect("the scenario"));
+    assert!(report.contains("room-cross-track.svg"));
 }
 
 #[test]

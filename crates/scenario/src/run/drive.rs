@@ -215,6 +215,8 @@ pub fn drive(
                 linear_mps: v,
                 angular_radps: w,
                 power_w: p_w,
+                commanded_mps: output.command.linear_mps,
+                cross_track_m: cross.last().copied().unwrap_or(0.0),
             });
             measured = VelocityCommand {
                 linear_mps: v,

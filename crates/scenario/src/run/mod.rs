@@ -130,6 +130,10 @@ pub struct TrajectorySample {
     pub angular_radps: f64,
     /// Power on the run's energy basis, W.
     pub power_w: f64,
+    /// Forward speed the tracker commanded at the control tick this step belongs to, m/s.
+    pub commanded_mps: f64,
+    /// Distance of the base origin from the tracked path at that control tick, m.
+    pub cross_track_m: f64,
 }
 
 /// Everything a run produced: the result and what it was computed from.

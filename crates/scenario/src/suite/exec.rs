@@ -235,7 +235,17 @@ pub fn run_job(prepared: &Prepared, job: &Job) -> Row {
                         .iter()
                         .enumerate()
                         .filter(|(i, _)| i % TRAJECTORY_DECIMATION == 0 || i + 1 == n)
-                        .map(|(_, s)| [s.time_s, s.x_m, s.y_m, s.linear_mps, s.power_w])
+                        .map(|(_, s)| {
+                            [
+                                s.time_s,
+                                s.x_m,
+                                s.y_m,
+                                s.linear_mps,
+                                s.power_w,
+                                s.commanded_mps,
+                                s.cross_track_m,
+                            ]
+                        })
                         .collect();
                 }
                 Err(e) => row.error = Some(e.to_string()),

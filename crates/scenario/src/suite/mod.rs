@@ -9,7 +9,8 @@
 //!   scenario's seed and run index, so results do not depend on the thread count. A failed job
 //!   (no path, collision, timeout, stall) is a row with its reason.
 //! - [`results`]: rows, the results set, its JSON and CSV forms, and merging shards.
-//! - [`report`]: `report.md`, every figure computed from the rows.
+//! - [`report`]: `report.md`, every figure computed from the rows; [`verdict`]: its opening
+//!   section, which planner to use on what, read off the same figures.
 //! - [`plots`]: SVG plots (plotters).
 
 pub mod exec;
@@ -18,6 +19,7 @@ pub mod plots;
 pub mod prepare;
 pub mod report;
 pub mod results;
+pub mod verdict;
 
 pub use exec::{Shard, run_jobs};
 pub use file::{Endpoint, MapSource, Override, PaperRow, ScenarioDef, ScenarioKind, SuiteFile};
@@ -96,8 +98,8 @@ pub fn write_outputs(
         })
         .collect();
     let plots = plots::draw_all(results, &maps, dir)?;
-    for (_, files) in &plots {
-        written.extend(files.iter().map(|f| dir.join(f)));
+    for p in &plots {
+        written.extend(p.files().map(|f| dir.join(f)));
     }
     let report = report::render(results, &plots);
     results::write_file(&dir.join("report.md"), report.as_bytes())?;

@@ -1,7 +1,8 @@
 //! SVG plots of a suite's results (drawn by [`crate::plots`]): each plan scenario's map with every
 //! planner's best path (like the paper's Figs 16, 18, 20, 22, 24) and its convergence curves
-//! (Figs 17, 19, 21, 23); each drive scenario's planned and executed trajectories over the map,
-//! and speed and power over time for one run.
+//! (Figs 17, 19, 21, 23); for each pair of a drive scenario, run 0 of every planner: planned and
+//! executed paths over the map, cross-track error, measured and commanded speed, and power over
+//! time, each planner in its colour.
 //!
 //! What is drawn comes from the rows alone ([`best_paths`], [`convergence_means`]), so a test
 //! can check the drawn polylines against `results.json`.
@@ -111,19 +112,6 @@ fn curves_plot(
     plots::curves_plot(path, title, x_desc, y_desc, series).map_err(plot_err)
 }
 
-/// The row whose speed and power a drive scenario plots: the first run marked for recording
-/// that reached its goal, else the first that reached it, else the first with a trajectory.
-pub fn speed_power_row<'a>(rows: &[&'a Row]) -> Option<&'a Row> {
-    let with = |f: &dyn Fn(&Row) -> bool| {
-        rows.iter()
-            .copied()
-            .find(|r| !r.executed.is_empty() && f(r))
-    };
-    with(&|r| r.record && r.ok)
-        .or_else(|| with(&|r| r.ok))
-        .or_else(|| with(&|_| true))
-}
-
 /// What a scenario's plots draw under the paths: its grid, and the world it was rasterised
 /// from if it has one (drawn as its true shapes).
 #[derive(Debug, Clone, Copy)]
@@ -134,13 +122,30 @@ pub struct ScenarioMap<'a> {
     pub world: Option<&'a World>,
 }
 
+/// The plot files of one scenario, in groups: a plan scenario's one group (label empty), a
+/// drive scenario's one group per pair (labelled with the pair's name).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScenarioPlots {
+    /// The scenario.
+    pub scenario: String,
+    /// `(label, file names relative to the output folder)`.
+    pub groups: Vec<(String, Vec<String>)>,
+}
+
+impl ScenarioPlots {
+    /// Every file, in order.
+    pub fn files(&self) -> impl Iterator<Item = &String> {
+        self.groups.iter().flat_map(|(_, f)| f)
+    }
+}
+
 /// Draws every plot of `results` into `dir`, `maps[i]` being scenario i's map; returns the
-/// file names of each scenario's plots.
+/// files of each scenario's plots.
 pub fn draw_all(
     results: &ResultsSet,
     maps: &[ScenarioMap<'_>],
     dir: &Path,
-) -> Result<Vec<(String, Vec<String>)>, SuiteError> {
+) -> Result<Vec<ScenarioPlots>, SuiteError> {
     let mut out = Vec::new();
     for (meta, map) in results.scenarios.iter().zip(maps) {
         let rows: Vec<&Row> = results
@@ -148,6 +153,7 @@ pub fn draw_all(
             .iter()
             .filter(|r| r.scenario == meta.name)
             .collect();
+        let mut groups: Vec<(String, Vec<String>)> = Vec::new();
         let mut files = Vec::new();
         let file = |suffix: &str| -> (String, PathBuf) {
             let name = format!("{}-{suffix}.svg", meta.name);
@@ -207,79 +213,118 @@ pub fn draw_all(
                 files.push(name);
             }
         } else {
-            let mut lines = Vec::new();
-            let mut ends = Vec::new();
+            // One group of small plots per pair: the paths over the map, then cross-track,
+            // speed (measured and commanded) and power over time, one curve per planner.
+            let mut pairs: Vec<Option<&str>> = Vec::new();
             for r in rows.iter().filter(|r| r.run == 0) {
-                let c = planner_colour(&r.planner);
-                let first_of_planner = !lines.iter().any(|l: &Line| l.colour == c);
-                let tag = |what: &str| {
-                    if first_of_planner {
-                        format!("{} {what}", r.planner)
-                    } else {
-                        String::new()
-                    }
-                };
-                if !r.path_world_m.is_empty() {
-                    lines.push(Line::new(
-                        tag("planned"),
-                        c,
-                        r.path_world_m.iter().map(|q| (q[0], q[1])).collect(),
-                        1,
-                    ));
-                }
-                if !r.executed.is_empty() {
-                    lines.push(Line::new(
-                        tag("executed"),
-                        c,
-                        r.executed.iter().map(|s| (s[1], s[2])).collect(),
-                        3,
-                    ));
-                    let a = r.executed[0];
-                    let b = r.executed[r.executed.len() - 1];
-                    ends.push(((a[1], a[2]), (b[1], b[2])));
+                if !pairs.contains(&r.pair.as_deref()) {
+                    pairs.push(r.pair.as_deref());
                 }
             }
-            if !lines.is_empty() {
-                let (name, path) = file("trajectories");
+            for pair in pairs {
+                let of_pair: Vec<&Row> = rows
+                    .iter()
+                    .copied()
+                    .filter(|r| r.run == 0 && r.pair.as_deref() == pair)
+                    .collect();
+                let stem = match pair {
+                    Some(p) => format!("{}-{p}", meta.name),
+                    None => meta.name.clone(),
+                };
+                let what =
+                    pair.map_or_else(|| meta.name.clone(), |p| format!("{}, {p}", meta.name));
+                let mut group = Vec::new();
+                let mut file = |suffix: &str| -> (String, PathBuf) {
+                    let name = format!("{stem}-{suffix}.svg");
+                    group.push(name.clone());
+                    let p = dir.join(&name);
+                    (name, p)
+                };
+                let mut lines = Vec::new();
+                let mut ends = Vec::new();
+                for r in &of_pair {
+                    let c = planner_colour(&r.planner);
+                    if !r.path_world_m.is_empty() {
+                        lines.push(Line::new(
+                            format!("{} planned", r.planner),
+                            c,
+                            r.path_world_m.iter().map(|q| (q[0], q[1])).collect(),
+                            1,
+                        ));
+                    }
+                    if let (Some(a), Some(b)) = (r.executed.first(), r.executed.last()) {
+                        lines.push(Line::new(
+                            format!("{} executed", r.planner),
+                            c,
+                            r.executed.iter().map(|s| (s[1], s[2])).collect(),
+                            3,
+                        ));
+                        if ends.is_empty() {
+                            ends.push(((a[1], a[2]), (b[1], b[2])));
+                        }
+                    }
+                }
+                if lines.is_empty() {
+                    continue;
+                }
+                let (_, path) = file("trajectories");
                 map_plot(
                     &path,
-                    &format!("{}: planned (thin) and executed (thick)", meta.name),
+                    &format!("{what}: planned (thin) and executed (thick)"),
                     map,
                     &lines,
                     &ends,
                 )?;
-                files.push(name);
-            }
-            if let Some(r) = speed_power_row(&rows) {
-                let speed: Vec<(f64, f64)> = r.executed.iter().map(|s| (s[0], s[3])).collect();
-                let power: Vec<(f64, f64)> = r.executed.iter().map(|s| (s[0], s[4])).collect();
-                let what = format!(
-                    "{} {} {}",
-                    meta.name,
-                    r.planner,
-                    r.pair.as_deref().unwrap_or("")
-                );
-                let (name, path) = file("speed");
+                let series = |column: usize, width_px: u32, label: &str| -> Vec<Line> {
+                    of_pair
+                        .iter()
+                        .filter(|r| !r.executed.is_empty())
+                        .map(|r| {
+                            Line::new(
+                                format!("{}{label}", r.planner),
+                                planner_colour(&r.planner),
+                                r.executed.iter().map(|s| (s[0], s[column])).collect(),
+                                width_px,
+                            )
+                        })
+                        .collect()
+                };
+                let (_, path) = file("cross-track");
                 curves_plot(
                     &path,
-                    &format!("{what}: forward speed"),
+                    &format!("{what}: distance from the planned path"),
+                    "time (s)",
+                    "cross-track (m)",
+                    &series(6, 2, ""),
+                )?;
+                let mut speed = series(3, 2, " measured");
+                speed.extend(series(5, 1, " commanded"));
+                let (_, path) = file("speed");
+                curves_plot(
+                    &path,
+                    &format!("{what}: forward speed, measured (thick) and commanded (thin)"),
                     "time (s)",
                     "speed (m/s)",
-                    &[Line::new("speed", planner_colour(&r.planner), speed, 2)],
+                    &speed,
                 )?;
-                files.push(name);
-                let (name, path) = file("power");
+                let (_, path) = file("power");
                 curves_plot(
                     &path,
-                    &format!("{what}: electrical power"),
+                    &format!("{what}: electrical power (servo motion)"),
                     "time (s)",
                     "power (W)",
-                    &[Line::new("power", planner_colour(&r.planner), power, 2)],
+                    &series(4, 2, ""),
                 )?;
-                files.push(name);
+                groups.push((pair.unwrap_or_default().to_string(), group));
             }
         }
-        out.push((meta.name.clone(), files));
+        if !files.is_empty() {
+            groups.insert(0, (String::new(), files));
+        }
+        out.push(ScenarioPlots {
+            scenario: meta.name.clone(),
+            groups,
+        });
     }
     Ok(out)
 }

@@ -262,23 +262,27 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
     );
     let _ = writeln!(
         out,
-        "| planner | pair | seed | outcome | planned (m) | executed (m) | cross-track mean / max (m) | travel (s) | rotation (s) | E measured (J) | E analytic (J) | E error | R measured | R analytic |"
+        "| planner | pair | seed | outcome | planning | raw (m / turns) | planned (m / turns) | executed (m) | cross-track mean / max (m) | travel (s) | rotation (s) | E measured (J) | E analytic (J) | E error | R measured | R analytic |"
     );
     let _ = writeln!(
         out,
-        "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for r in rows {
         match &r.drive {
             Some(d) => {
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | {} | {} | {:.3} | {} / {} | {:.1} | {:.1} | {:.2} | {} | {} | {} | {} |",
+                    "| {} | {} | {} | {} | {} | {} / {} | {} / {} | {:.3} | {} / {} | {:.1} | {:.1} | {:.2} | {} | {} | {} | {} |",
                     r.planner,
                     r.pair.as_deref().unwrap_or("–"),
                     r.seed,
                     d.outcome,
+                    super::verdict::secs(d.planning_time_s),
+                    f(r.length_m, 3),
+                    r.turns.map_or("–".into(), |t| t.to_string()),
                     f(d.planned_length_m, 3),
+                    d.turns_planned.map_or("–".into(), |t| t.to_string()),
                     d.executed_length_m,
                     f(d.cross_track_mean_m, 3),
                     f(d.cross_track_max_m, 3),
@@ -294,7 +298,7 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
             None => {
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | error | – | – | – | – | – | – | – | – | – | – |",
+                    "| {} | {} | {} | error | – | – | – | – | – | – | – | – | – | – | – | – |",
                     r.planner,
                     r.pair.as_deref().unwrap_or("–"),
                     r.seed
@@ -308,9 +312,12 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
     );
     let _ = writeln!(
         out,
-        "| planner | reached | planned (m) | executed (m) | cross-track mean (m) | travel (s) | E measured (J) | E analytic (J) | R measured | R analytic |"
+        "| planner | reached | median planning | planned (m) | executed (m) | cross-track mean (m) | travel (s) | E measured (J) | E analytic (J) | R measured | R analytic |"
     );
-    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(
+        out,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
     for p in &meta.planners {
         let mine: Vec<_> = rows.iter().filter(|r| &r.planner == p).collect();
         let ok: Vec<_> = mine
@@ -321,16 +328,20 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
             let v: Vec<f64> = ok.iter().filter_map(|d| g(d)).collect();
             Spread::of(&v).map(|s| s.mean)
         };
+        let summary = super::verdict::drive_summary(p, rows);
         let _ = writeln!(
             out,
-            "| {p} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {p} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             ok.len(),
             mine.len(),
+            summary
+                .planning_s
+                .map_or("–".to_string(), super::verdict::secs),
             f(mean(&|d| d.planned_length_m), 3),
-            f(mean(&|d| Some(d.executed_length_m)), 3),
+            f(summary.executed_m, 3),
             f(mean(&|d| d.cross_track_mean_m), 3),
-            f(mean(&|d| Some(d.travel_time_s)), 1),
-            f(mean(&|d| Some(d.energy_j)), 2),
+            f(summary.travel_s, 1),
+            f(summary.energy_j, 2),
             f(mean(&|d| d.e_analytic_j), 2),
             f(mean(&|d| d.r_measured), 3),
             f(mean(&|d| d.r_analytic), 3)
@@ -338,7 +349,7 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
     }
     let _ = writeln!(
         out,
-        "\nE error = (analytic − measured) / measured. R (Eq. 31) measured takes the executed length, S, measured E and travel time; analytic takes the planned path and the calibrated Eq. 24–28.\n"
+        "\nRaw: the planner's grid path (cell centres); planned: the post-processed path the tracker follows, from the exact start to the exact goal. Planning is the planner's compute time (wall clock; the suite's runs share the machine's cores). E measured is the servos' draw above standby (the motion energy basis: standby and the other electronics grow with the time alone and are not in E). E error = (analytic − measured) / measured. R (Eq. 31) measured takes the executed length, S, measured E and travel time; analytic takes the planned path and the calibrated Eq. 24–28.\n"
     );
     if !meta.paper.is_empty() {
         paper_drive_table(out, meta, rows);
@@ -349,8 +360,8 @@ fn drive_section(out: &mut String, meta: &ScenarioMeta, rows: &[&Row]) {
 }
 
 /// The markdown report of `results`; `plots` lists the plot files (relative to the report)
-/// of each scenario, by scenario name.
-pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
+/// of each scenario, grouped by pair.
+pub fn render(results: &ResultsSet, plots: &[super::plots::ScenarioPlots]) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# Suite `{}`\n", results.suite);
     if let Some(d) = &results.description {
@@ -367,6 +378,7 @@ pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
         results.rows.len() - ok,
         results.wall_time_s
     );
+    out.push_str(&super::verdict::render(results));
     for meta in &results.scenarios {
         let rows: Vec<&Row> = results
             .rows
@@ -388,9 +400,17 @@ pub fn render(results: &ResultsSet, plots: &[(String, Vec<String>)]) -> String {
         } else {
             drive_section(&mut out, meta, &rows);
         }
-        if let Some((_, files)) = plots.iter().find(|(n, _)| n == &meta.name) {
-            for file in files {
-                let _ = writeln!(out, "![{file}]({file})\n");
+        if let Some(p) = plots.iter().find(|p| p.scenario == meta.name) {
+            for (label, files) in &p.groups {
+                if !label.is_empty() {
+                    let _ = writeln!(out, "### {label}\n");
+                }
+                // Side by side where the viewer allows: each plot is small.
+                let images: Vec<String> = files
+                    .iter()
+                    .map(|f| format!("<img src=\"{f}\" alt=\"{f}\" width=\"49%\">"))
+                    .collect();
+                let _ = writeln!(out, "{}\n", images.join("\n"));
             }
         }
         if meta.record {

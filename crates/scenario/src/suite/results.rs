@@ -67,9 +67,21 @@ pub struct Row {
     pub path_world_m: Vec<[f64; 2]>,
     /// Plan: best-so-far length after each iteration, m (colonies).
     pub convergence_curve_m: Vec<Option<f64>>,
-    /// Drive: the executed trajectory at 10 Hz, `[time_s, x_m, y_m, linear_mps, power_w]`.
-    pub executed: Vec<[f64; 5]>,
+    /// Drive: the executed trajectory at 10 Hz, `[time_s, x_m, y_m, linear_mps, power_w,
+    /// commanded_mps, cross_track_m]` (see [`EXECUTED_COLUMNS`]).
+    pub executed: Vec<[f64; 7]>,
 }
+
+/// The columns of [`Row::executed`], in order.
+pub const EXECUTED_COLUMNS: [&str; 7] = [
+    "time_s",
+    "x_m",
+    "y_m",
+    "linear_mps",
+    "power_w",
+    "commanded_mps",
+    "cross_track_m",
+];
 
 /// The fields of a row that hold wall-clock times.
 pub const TIMING_FIELDS: &[&str] = &[
