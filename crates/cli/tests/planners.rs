@@ -64,7 +64,7 @@ fn planners_name_lists_the_parameter_table_with_the_presets_values() {
     let o = antnav(&["planners", "a-star"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        text(&o.stderr).contains("unknown planner `a-star`"),
+        text(&o.stderr).contains("unknown planner `a-star`: did you mean `astar`?"),
         "{}",
         text(&o.stderr)
     );

@@ -352,14 +352,34 @@ pub fn optimum_m(request: &PlanRequest<'_>) -> Option<f64> {
 
 /// The error of an unknown planner name, listing the known ones.
 fn unknown_planner(name: &str) -> PlanError {
+    let hint = did_you_mean(name)
+        .map(|n| format!("did you mean `{n}`? "))
+        .unwrap_or_default();
     ParamError::new(
         "planner",
         format!(
-            "unknown planner `{name}` (known: {})",
+            "unknown planner `{name}`: {hint}(known: {})",
             planner_names().join(", ")
         ),
     )
     .into()
+}
+
+/// The registry name closest to `name` when it is close enough to be a typo (Jaro-Winkler
+/// similarity above 0.8, as clap's suggestions), ignoring case, `_` for `-` and `*` for
+/// `-star`.
+pub fn did_you_mean(name: &str) -> Option<&'static str> {
+    let normal = name
+        .trim()
+        .to_ascii_lowercase()
+        .replace('_', "-")
+        .replace('*', "-star");
+    planner_names()
+        .into_iter()
+        .map(|n| (strsim::jaro_winkler(&normal, n), n))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, n)| n)
 }
 
 /// Fails when a planner without parameters is given any override.
@@ -384,6 +404,26 @@ fn reject_overrides(planner: &str, overrides: &Overrides) -> Result<(), PlanErro
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mistyped_planner_names_get_a_suggestion() {
+        for (typed, meant) in [
+            ("a-star", "astar"),
+            ("A*", "astar"),
+            ("ieaco_nav", "ieaco-nav"),
+            ("ieacco-nav", "ieaco-nav"),
+            ("theta*", "theta-star"),
+            ("dijkstr", "dijkstra"),
+        ] {
+            assert_eq!(did_you_mean(typed), Some(meant), "{typed}");
+        }
+        assert_eq!(did_you_mean("rrt-connect"), None);
+        let e = planner("ieaco_nav")
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("did you mean `ieaco-nav`?"), "{e}");
+    }
 
     /// Valid energy constants (any valid numbers do).
     fn energy() -> antnav_metrics::RobotEnergyConstants {
