@@ -33,6 +33,7 @@
 mod error;
 mod fanout;
 mod geometry;
+mod mcap_file;
 mod mcap_recorder;
 mod output;
 #[cfg(feature = "rerun")]

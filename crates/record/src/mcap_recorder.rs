@@ -1,10 +1,7 @@
 //! The MCAP recorder: Foxglove's well-known protobuf schemas (and antnav's own, [`crate::schemas`])
 //! in zstd chunks, with a summary, statistics and chunk/message indexes so readers can seek.
 
-use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use antnav_grid::{CellState, OccupancyGrid};
 use foxglove::Encode;
@@ -16,10 +13,10 @@ use foxglove::messages::{
 use nalgebra::{Isometry2, Point2};
 
 use crate::geometry::{
-    Decimator, WheelAngles, contacts_due, normalized_u8, ns_from_s, positive_max, quat_about_y,
-    quat_from_yaw, world_from_odom,
+    Decimator, WheelAngles, contacts_due, normalized_u8, positive_max, quat_about_y, quat_from_yaw,
+    world_from_odom,
 };
-use crate::output::TempOutput;
+use crate::mcap_file::{ChannelSpec, Clock, McapFile, TimeBase};
 use crate::schemas::{
     CmdVel, ColonyStats, Contact, Contacts, RobotPower, RunMetrics, WheelState, numeric_leaves,
 };
@@ -80,26 +77,6 @@ pub(crate) mod frames {
     pub const WHEEL_RIGHT: &str = "wheel_right_link";
 }
 
-/// Which clock a channel's log times follow (written to the channel's metadata).
-#[derive(Clone, Copy)]
-enum TimeBase {
-    Static,
-    Planning,
-    Drive,
-}
-
-impl TimeBase {
-    fn describe(self) -> &'static str {
-        match self {
-            TimeBase::Static => "static: stamped at 0",
-            TimeBase::Planning => {
-                "planning: iteration k at k * iteration_step_ns (see metadata antnav.time)"
-            }
-            TimeBase::Drive => "drive: drive_offset_ns + simulated time (see metadata antnav.time)",
-        }
-    }
-}
-
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct GridGeometry {
     width: usize,
@@ -110,28 +87,16 @@ struct GridGeometry {
     origin_yaw_rad: f64,
 }
 
-struct Channel {
-    id: u16,
-    sequence: u32,
-}
-
 /// Writes a run to an MCAP file (see the crate docs for time stamps and rates).
 pub struct McapRecorder {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
-    output: Option<TempOutput>,
-    path: PathBuf,
+    file: McapFile,
     options: RecordOptions,
-    channels: BTreeMap<&'static str, Channel>,
-    iteration_step_ns: u64,
-    last_iteration: Option<usize>,
-    drive_offset_ns: Option<u64>,
-    last_drive_ns: u64,
+    clock: Clock,
     geometry: Option<GridGeometry>,
     shape: Option<RobotShape>,
     decimator: Decimator,
     wheel_angles: WheelAngles,
     contacts_open: bool,
-    poisoned: bool,
 }
 
 /// Creates an MCAP recorder writing to `path` (under a temporary name until
@@ -147,62 +112,21 @@ pub fn mcap_recorder(
 impl McapRecorder {
     /// See [`mcap_recorder`].
     pub fn create(path: &Path, options: &RecordOptions) -> Result<Self, RecordError> {
-        options.validate()?;
-        let (output, file) = TempOutput::create(path)?;
-        let write_options = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(options.zstd_level)
-            // Single-threaded compression: the bytes must not depend on the machine's cores.
-            .compression_threads(0)
-            .profile("")
-            .library(concat!("antnav-record/", env!("CARGO_PKG_VERSION")));
-        let writer = write_options
-            .create(BufWriter::new(file))
-            .map_err(|source| RecordError::Mcap {
-                path: path.to_path_buf(),
-                source,
-            })?;
-        let iteration_step_ns = ns_from_s(options.iteration_step_s).max(1);
         Ok(Self {
-            writer: Some(writer),
-            output: Some(output),
-            path: path.to_path_buf(),
+            file: McapFile::create(path, options, "")?,
             options: options.clone(),
-            channels: BTreeMap::new(),
-            iteration_step_ns,
-            last_iteration: None,
-            drive_offset_ns: None,
-            last_drive_ns: 0,
+            clock: Clock::new(options),
             geometry: None,
             shape: None,
             decimator: Decimator::new(options.robot_rate_hz),
             wheel_angles: WheelAngles::default(),
             contacts_open: false,
-            poisoned: false,
         })
     }
 
     /// The final path of the recording.
     pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    fn mcap_error(&self, source: mcap::McapError) -> RecordError {
-        RecordError::Mcap {
-            path: self.path.clone(),
-            source,
-        }
-    }
-
-    fn writer(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>, RecordError> {
-        if self.poisoned {
-            return Err(RecordError::Poisoned {
-                path: self.path.clone(),
-            });
-        }
-        self.writer.as_mut().ok_or_else(|| RecordError::Poisoned {
-            path: self.path.clone(),
-        })
+        self.file.path()
     }
 
     /// Runs `f`, marking the recorder unusable if it fails (the file is then incomplete).
@@ -212,38 +136,9 @@ impl McapRecorder {
     ) -> Result<T, RecordError> {
         let r = f(self);
         if r.is_err() {
-            self.poisoned = true;
+            self.file.poisoned = true;
         }
         r
-    }
-
-    fn channel_id<M: Encode>(
-        &mut self,
-        topic: &'static str,
-        time_base: TimeBase,
-    ) -> Result<u16, RecordError> {
-        if let Some(c) = self.channels.get(topic) {
-            return Ok(c.id);
-        }
-        let path = self.path.clone();
-        let schema = M::get_schema().ok_or_else(|| RecordError::Encode {
-            path: path.clone(),
-            topic: topic.to_string(),
-            message: "message type has no schema".to_string(),
-        })?;
-        let encoding = M::get_message_encoding();
-        let mut metadata = BTreeMap::new();
-        metadata.insert(
-            "antnav.time_base".to_string(),
-            time_base.describe().to_string(),
-        );
-        let writer = self.writer()?;
-        let id = writer
-            .add_schema(&schema.name, &schema.encoding, &schema.data)
-            .and_then(|schema_id| writer.add_channel(schema_id, topic, &encoding, &metadata))
-            .map_err(|source| RecordError::Mcap { path, source })?;
-        self.channels.insert(topic, Channel { id, sequence: 0 });
-        Ok(id)
     }
 
     fn write<M: Encode>(
@@ -253,49 +148,41 @@ impl McapRecorder {
         log_time_ns: u64,
         message: &M,
     ) -> Result<(), RecordError> {
-        let channel_id = self.channel_id::<M>(topic, time_base)?;
+        let channel_id = match self.file.channel(topic) {
+            Some(id) => id,
+            None => {
+                let schema = M::get_schema().ok_or_else(|| RecordError::Encode {
+                    path: self.file.path().to_path_buf(),
+                    topic: topic.to_string(),
+                    message: "message type has no schema".to_string(),
+                })?;
+                let encoding = M::get_message_encoding();
+                let spec = ChannelSpec {
+                    schema_name: &schema.name,
+                    schema_encoding: &schema.encoding,
+                    schema_data: &schema.data,
+                    message_encoding: &encoding,
+                };
+                self.file.add_channel(topic, time_base, &spec, &[])?
+            }
+        };
         let mut buf = Vec::with_capacity(message.encoded_len().unwrap_or(256));
         message.encode(&mut buf).map_err(|e| RecordError::Encode {
-            path: self.path.clone(),
+            path: self.file.path().to_path_buf(),
             topic: topic.to_string(),
             message: e.to_string(),
         })?;
-        let sequence = match self.channels.get_mut(topic) {
-            Some(c) => {
-                c.sequence = c.sequence.wrapping_add(1);
-                c.sequence
-            }
-            None => 0,
-        };
-        let header = mcap::records::MessageHeader {
-            channel_id,
-            sequence,
-            log_time: log_time_ns,
-            publish_time: log_time_ns,
-        };
-        let r = self.writer()?.write_to_known_channel(&header, &buf);
-        r.map_err(|e| self.mcap_error(e))
+        self.file.write(topic, channel_id, log_time_ns, &buf)
     }
 
     /// Log time of planning iteration `iteration`.
     fn iteration_ns(&mut self, iteration: usize) -> u64 {
-        self.last_iteration = Some(self.last_iteration.map_or(iteration, |l| l.max(iteration)));
-        match self.drive_offset_ns {
-            None => (iteration as u64).saturating_mul(self.iteration_step_ns),
-            Some(_) => self.last_drive_ns,
-        }
+        self.clock.iteration_ns(iteration)
     }
 
     /// Log time of simulated time `time_s`; fixes the drive offset on first use.
     fn drive_ns(&mut self, time_s: f64) -> u64 {
-        let step = self.iteration_step_ns;
-        let last_iteration = self.last_iteration;
-        let offset = *self.drive_offset_ns.get_or_insert_with(|| {
-            last_iteration.map_or(0, |k| (k as u64 + 1).saturating_mul(step))
-        });
-        let ns = offset.saturating_add(ns_from_s(time_s));
-        self.last_drive_ns = self.last_drive_ns.max(ns);
-        ns
+        self.clock.drive_ns(time_s)
     }
 
     fn grid_message(
@@ -349,41 +236,17 @@ impl McapRecorder {
     }
 
     fn do_meta(&mut self, meta: &RecordMeta) -> Result<(), RecordError> {
-        let mut fields = BTreeMap::new();
-        fields.insert("command_line".to_string(), meta.command_line.clone());
-        fields.insert("antnav_version".to_string(), meta.antnav_version.clone());
-        fields.insert(
-            "seed".to_string(),
-            meta.seed.map_or_else(String::new, |s| s.to_string()),
-        );
-        let record = mcap::records::Metadata {
-            name: "antnav".to_string(),
-            metadata: fields,
-        };
-        let r = self.writer()?.write_metadata(&record);
-        r.map_err(|e| self.mcap_error(e))?;
-        for a in &meta.attachments {
-            let attachment = mcap::Attachment {
-                log_time: 0,
-                create_time: 0,
-                name: a.name.clone(),
-                media_type: a.media_type.clone(),
-                data: std::borrow::Cow::Borrowed(&a.data),
-            };
-            let r = self.writer()?.attach(&attachment);
-            r.map_err(|e| self.mcap_error(e))?;
-        }
-        Ok(())
+        self.file.meta(meta)
     }
 
     fn do_robot(&mut self, shape: &RobotShape) -> Result<(), RecordError> {
         check_finite(
-            &self.path,
+            self.file.path(),
             "RobotShape::wheel_separation_m",
             shape.wheel_separation_m,
         )?;
         check_finite(
-            &self.path,
+            self.file.path(),
             "RobotShape::wheel_radius_m",
             shape.wheel_radius_m,
         )?;
@@ -521,13 +384,13 @@ impl McapRecorder {
             && self.options.wants_pheromone(it.iteration)
         {
             let g = self.geometry.ok_or_else(|| RecordError::InvalidInput {
-                path: self.path.clone(),
+                path: self.file.path().to_path_buf(),
                 parameter: "ColonyIteration::pheromone_per_cell",
                 reason: "no map was recorded before, so the field has no geometry".to_string(),
             })?;
             if field.len() != g.width * g.height {
                 return Err(RecordError::InvalidInput {
-                    path: self.path.clone(),
+                    path: self.file.path().to_path_buf(),
                     parameter: "ColonyIteration::pheromone_per_cell",
                     reason: format!(
                         "{} values for a {} x {} map",
@@ -756,56 +619,8 @@ impl McapRecorder {
     }
 
     fn do_finish(&mut self) -> Result<(), RecordError> {
-        let mut fields = BTreeMap::new();
-        fields.insert(
-            "iteration_step_ns".to_string(),
-            self.iteration_step_ns.to_string(),
-        );
-        fields.insert(
-            "drive_offset_ns".to_string(),
-            self.drive_offset_ns.unwrap_or(0).to_string(),
-        );
-        fields.insert(
-            "robot_rate_hz".to_string(),
-            self.options.robot_rate_hz.to_string(),
-        );
-        fields.insert(
-            "pheromone_every".to_string(),
-            self.options.pheromone_every.to_string(),
-        );
-        let record = mcap::records::Metadata {
-            name: "antnav.time".to_string(),
-            metadata: fields,
-        };
-        let path = self.path.clone();
-        let mut writer = self
-            .writer
-            .take()
-            .ok_or_else(|| RecordError::Poisoned { path: path.clone() })?;
-        let mcap_err = |source| RecordError::Mcap {
-            path: path.clone(),
-            source,
-        };
-        writer.write_metadata(&record).map_err(mcap_err)?;
-        writer.finish().map_err(mcap_err)?;
-        let file = writer
-            .into_inner()
-            .into_inner()
-            .map_err(|e| RecordError::Io {
-                path: path.clone(),
-                action: "flushing the file",
-                source: e.into_error(),
-            })?;
-        file.sync_all().map_err(|source| RecordError::Io {
-            path: path.clone(),
-            action: "syncing the file",
-            source,
-        })?;
-        drop(file);
-        match self.output.take() {
-            Some(out) => out.commit(),
-            None => Err(RecordError::Poisoned { path }),
-        }
+        let time = self.clock.metadata(&self.options);
+        self.file.finish(time)
     }
 }
 
@@ -865,11 +680,6 @@ impl Recorder for McapRecorder {
     }
 
     fn finish(mut self: Box<Self>) -> Result<(), RecordError> {
-        if self.poisoned {
-            return Err(RecordError::Poisoned {
-                path: self.path.clone(),
-            });
-        }
         self.do_finish()
     }
 }
