@@ -610,6 +610,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 
     if let Some(observer) = recording {
         observer.finish().context("finishing the recording")?;
+        let (xr, yr) = antnav_scenario::plots::grid_extent(&map);
+        args.recording
+            .write_layout([xr.start, yr.start], [xr.end, yr.end])?;
     }
     if let Some(svg) = &args.svg {
         let world = match crate::maps::MapKind::of(&args.map) {

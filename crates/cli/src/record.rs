@@ -9,8 +9,8 @@ use anyhow::{Context, Result, bail};
 /// The recording flags shared by `antnav run` and `antnav plan`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RecordArgs {
-    /// Record the run to this MCAP file (Foxglove's schemas; open it in Foxglove with
-    /// crates/record/layouts/antnav.foxglove-layout.json).
+    /// Record the run to this MCAP file (see --mcap-profile); its Foxglove layout, with the
+    /// camera on the map, is written beside it as FILE.foxglove-layout.json.
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
     /// Record the run to this Rerun file (open with `rerun FILE.rrd`).
@@ -19,6 +19,20 @@ pub struct RecordArgs {
     /// Record the colony's pheromone field every N-th iteration (0: never).
     #[arg(long, default_value_t = 5, value_name = "N")]
     pub pheromone_every: usize,
+    /// What the MCAP file holds: `foxglove` (Foxglove's schemas: scene, wheel telemetry,
+    /// float pheromone) or `ros2` (ROS 2 messages in CDR, as rosbag2 writes them: for `ros2 bag
+    /// play`, RViz and ROS tools). Frames follow REP 105 in both: map, odom, base_link.
+    #[arg(long, value_enum, default_value = "foxglove", value_name = "PROFILE")]
+    pub mcap_profile: Profile,
+}
+
+/// `--mcap-profile`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Profile {
+    /// Foxglove's well-known schemas.
+    Foxglove,
+    /// ROS 2 messages (CDR, ros2msg schemas).
+    Ros2,
 }
 
 impl RecordArgs {
@@ -55,10 +69,34 @@ impl RecordArgs {
         Ok(())
     }
 
+    /// Writes the Foxglove layout of the `--record` file beside it (`run.mcap` ->
+    /// `run.foxglove-layout.json`) with its camera on the map spanning `min_m`..`max_m`, and
+    /// says where it is.
+    pub fn write_layout(&self, min_m: [f64; 2], max_m: [f64; 2]) -> Result<()> {
+        let Some(mcap) = &self.record else {
+            return Ok(());
+        };
+        let layout = mcap.with_extension("foxglove-layout.json");
+        crate::args::write_whole(
+            &layout,
+            antnav_record::foxglove_layout_for_map(min_m, max_m).as_bytes(),
+        )?;
+        eprintln!(
+            "Foxglove layout for {}: {} (Layouts -> Import from file)",
+            mcap.display(),
+            layout.display()
+        );
+        Ok(())
+    }
+
     /// The recorders asked for, fed with `meta`; `None` when none was asked for.
     pub fn open(&self, meta: &RecordMeta) -> Result<Option<Box<dyn Recorder>>> {
         let options = RecordOptions {
             pheromone_every: self.pheromone_every,
+            mcap_profile: match self.mcap_profile {
+                Profile::Foxglove => antnav_record::McapProfile::Foxglove,
+                Profile::Ros2 => antnav_record::McapProfile::Ros2,
+            },
             ..RecordOptions::default()
         };
         self.check()?;

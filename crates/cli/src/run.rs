@@ -216,6 +216,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
                 // removes its temporary file when dropped.
                 if output.is_ok() {
                     observer.finish().context("finishing the recording")?;
+                    let b = &one.world.bounds;
+                    args.recording
+                        .write_layout([b.min_m.x, b.min_m.y], [b.max_m.x, b.max_m.y])?;
                 }
                 output
             }

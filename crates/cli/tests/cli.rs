@@ -584,5 +584,40 @@ fn recordings_attach_a_ros_maps_yaml_and_image() {
             "{map}"
         );
         assert!(!has("lab_scan.yaml\u{0}application/toml"), "{map}");
+        // Its Foxglove layout beside it, the camera on the map's centre (lab_scan: origin
+        // (-0.5, -0.25), 2.5 m x 2.0 m).
+        let layout: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("plan.foxglove-layout.json")).unwrap(),
+        )
+        .unwrap();
+        let c = &layout["configById"]["3D!antnav-world"]["cameraState"]["targetOffset"];
+        assert!((c[0].as_f64().unwrap() - 0.75).abs() < 0.03, "{map}: {c}");
+        assert!((c[1].as_f64().unwrap() - 0.75).abs() < 0.03, "{map}: {c}");
     }
+    // The ROS 2 profile: ros2msg schemas, CDR messages, REP 105 names.
+    let out = dir.join("ros2.mcap");
+    let o = plan(
+        &common::repo("worlds/maps/lab_scan.yaml"),
+        &[
+            "--start",
+            "0.3,0.9",
+            "--goal",
+            "1.5,0.9",
+            "--planner",
+            "ieaco",
+            "--set",
+            "iterations=5",
+            "--record",
+            out.to_str().unwrap(),
+            "--mcap-profile",
+            "ros2",
+            "--inflate-m",
+            "0",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    let has = |s: &str| bytes.windows(s.len()).any(|w| w == s.as_bytes());
+    assert!(has("ros2msg") && has("nav_msgs/msg/OccupancyGrid") && has("nav_msgs/msg/Path"));
+    assert!(!has("foxglove.Grid"));
 }

@@ -33,20 +33,27 @@
 mod error;
 mod fanout;
 mod geometry;
+mod layout;
 mod mcap_file;
 mod mcap_recorder;
 mod output;
 #[cfg(feature = "rerun")]
 mod rerun_recorder;
+mod ros2_recorder;
+// The message fields are the ROS definitions' fields of the same names (listed in the module).
+#[allow(missing_docs)]
+pub mod ros2_msgs;
 pub mod schemas;
 mod types;
 
 pub use error::RecordError;
 pub use fanout::{Fanout, NoopRecorder, noop_recorder};
+pub use layout::{FOXGLOVE_LAYOUT, foxglove_layout_for_map};
 pub use mcap_recorder::{McapRecorder, mcap_recorder, topics};
 #[cfg(feature = "rerun")]
 pub use rerun_recorder::{RerunRecorder, blueprint, rerun_recorder};
+pub use ros2_recorder::{Ros2Recorder, WHEEL_JOINTS, ros2_topics};
 pub use types::{
-    Attachment, ColonyIteration, ContactSample, MapLayer, PathKind, PheromoneEncoding, RecordMeta,
-    RecordOptions, Recorder, RobotSample, RobotShape, WheelSample,
+    Attachment, ColonyIteration, ContactSample, MapLayer, McapProfile, PathKind, PheromoneEncoding,
+    RecordMeta, RecordOptions, Recorder, RobotSample, RobotShape, WheelSample,
 };

@@ -27,15 +27,15 @@ use crate::{
 
 /// The MCAP topics, their frames, and the time base of each.
 pub mod topics {
-    /// The map as read (`foxglove.Grid`, frame `world`, INT8 field `occupancy`: 0 free,
+    /// The map as read (`foxglove.Grid`, frame `map`, INT8 field `occupancy`: 0 free,
     /// 100 occupied, -1 unknown), stamped at 0.
     pub const MAP: &str = "/map";
     /// The inflated map (as [`MAP`]).
     pub const MAP_INFLATED: &str = "/map/inflated";
-    /// `world -> odom -> base_link` and `base_link -> wheel_left_link / wheel_right_link`
+    /// `map -> odom -> base_link` and `base_link -> wheel_left_link / wheel_right_link`
     /// (`foxglove.FrameTransforms`), decimated.
     pub const TF: &str = "/tf";
-    /// The planner's path (`foxglove.PosesInFrame`, frame `world`).
+    /// The planner's path (`foxglove.PosesInFrame`, frame `map`).
     pub const PLAN_PATH: &str = "/plan/path";
     /// The smoothed path (`foxglove.PosesInFrame`).
     pub const PLAN_SMOOTHED: &str = "/plan/smoothed";
@@ -70,7 +70,7 @@ pub mod topics {
 
 /// Frame names used on `/tf` and in every message's `frame_id`.
 pub(crate) mod frames {
-    pub const WORLD: &str = "world";
+    pub const MAP: &str = "map";
     pub const ODOM: &str = "odom";
     pub const BASE: &str = "base_link";
     pub const WHEEL_LEFT: &str = "wheel_left_link";
@@ -99,14 +99,17 @@ pub struct McapRecorder {
     contacts_open: bool,
 }
 
-/// Creates an MCAP recorder writing to `path` (under a temporary name until
+/// Creates an MCAP recorder of `options.mcap_profile` writing to `path` (under a temporary name until
 /// [`Recorder::finish`]). Fails at once, before any run, when `path` is a directory, its directory
 /// is missing or not writable, or an option is out of range.
 pub fn mcap_recorder(
     path: &Path,
     options: &RecordOptions,
 ) -> Result<Box<dyn Recorder>, RecordError> {
-    Ok(Box::new(McapRecorder::create(path, options)?))
+    Ok(match options.mcap_profile {
+        crate::McapProfile::Foxglove => Box::new(McapRecorder::create(path, options)?),
+        crate::McapProfile::Ros2 => Box::new(crate::Ros2Recorder::create(path, options)?),
+    })
 }
 
 impl McapRecorder {
@@ -197,7 +200,7 @@ impl McapRecorder {
         let q = quat_from_yaw(g.origin_yaw_rad);
         Grid {
             timestamp: Some(timestamp(log_time_ns)),
-            frame_id: frames::WORLD.to_string(),
+            frame_id: frames::MAP.to_string(),
             pose: Some(Pose {
                 position: Some(Vector3 {
                     x: g.origin_x_m,
@@ -340,7 +343,7 @@ impl McapRecorder {
             let p = pose_from_isometry(&pose);
             let entity = SceneEntity {
                 timestamp: Some(timestamp(0)),
-                frame_id: frames::WORLD.to_string(),
+                frame_id: frames::MAP.to_string(),
                 id: id.to_string(),
                 arrows: vec![ArrowPrimitive {
                     pose: Some(p),
@@ -473,7 +476,7 @@ impl McapRecorder {
         };
         let entity = SceneEntity {
             timestamp: Some(timestamp(t)),
-            frame_id: frames::WORLD.to_string(),
+            frame_id: frames::MAP.to_string(),
             id: id.to_string(),
             lines: vec![line],
             ..SceneEntity::default()
@@ -510,7 +513,7 @@ impl McapRecorder {
         if kept {
             let world_odom = world_from_odom(s);
             let mut transforms = vec![
-                frame_transform(stamp, frames::WORLD, frames::ODOM, &world_odom),
+                frame_transform(stamp, frames::MAP, frames::ODOM, &world_odom),
                 frame_transform(stamp, frames::ODOM, frames::BASE, &s.odom_from_robot),
             ];
             if let Some(shape) = &self.shape {
@@ -783,7 +786,7 @@ fn poses_in_frame(log_time_ns: u64, points: &[Point2<f64>]) -> PosesInFrame {
         .collect();
     PosesInFrame {
         timestamp: Some(timestamp(log_time_ns)),
-        frame_id: frames::WORLD.to_string(),
+        frame_id: frames::MAP.to_string(),
         poses,
     }
 }

@@ -141,6 +141,28 @@ pub enum PheromoneEncoding {
     Normalized8,
 }
 
+/// The kind of MCAP file: which schemas and encodings its messages use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum McapProfile {
+    /// Foxglove's well-known protobuf schemas (and antnav's own): the richest view in
+    /// Foxglove (scene entities, the pheromone as a float grid, wheel telemetry).
+    #[default]
+    Foxglove,
+    /// ROS 2 messages in CDR with `ros2msg` schemas, as rosbag2 writes them: for `ros2 bag
+    /// play`, RViz and ROS tools (see `Ros2Recorder`).
+    Ros2,
+}
+
+impl McapProfile {
+    /// The name flags use: `foxglove`, `ros2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Foxglove => "foxglove",
+            Self::Ros2 => "ros2",
+        }
+    }
+}
+
 /// Options shared by the recorders.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordOptions {
@@ -155,6 +177,8 @@ pub struct RecordOptions {
     pub pheromone_encoding: PheromoneEncoding,
     /// zstd level for MCAP chunks (1..=19).
     pub zstd_level: u32,
+    /// Which messages an MCAP file holds.
+    pub mcap_profile: McapProfile,
 }
 
 impl Default for RecordOptions {
@@ -165,6 +189,7 @@ impl Default for RecordOptions {
             iteration_step_s: 1e-3,
             pheromone_encoding: PheromoneEncoding::Float32,
             zstd_level: 3,
+            mcap_profile: McapProfile::Foxglove,
         }
     }
 }

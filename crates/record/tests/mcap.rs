@@ -175,7 +175,7 @@ fn well_known_messages_decode_to_the_input() {
     let r = read(&path);
 
     let map = Grid::decode(&r.messages[topics::MAP][0].1[..]).expect("grid");
-    assert_eq!(map.frame_id, "world");
+    assert_eq!(map.frame_id, "map");
     assert_eq!(map.column_count, 10);
     assert_eq!((map.row_stride, map.cell_stride), (10, 1));
     assert_eq!(map.data.len(), 80);
@@ -208,7 +208,7 @@ fn well_known_messages_decode_to_the_input() {
     assert_eq!(
         names,
         vec![
-            ("world", "odom"),
+            ("map", "odom"),
             ("odom", "base_link"),
             ("base_link", "wheel_left_link"),
             ("base_link", "wheel_right_link")
