@@ -255,11 +255,11 @@ fn well_known_messages_decode_to_the_input() {
         ids,
         vec![
             "robot@base_link",
-            "start@world",
-            "goal@world",
-            "path/planned@world",
-            "path/smoothed@world",
-            "path/executed@world"
+            "start@map",
+            "goal@map",
+            "path/planned@map",
+            "path/smoothed@map",
+            "path/executed@map"
         ]
     );
 }
