@@ -300,11 +300,13 @@ fn ctrl_c_ends_a_recorded_run_with_a_finished_file_and_exit_130() {
     // temporary file is left.
     let bytes = std::fs::read(&out).unwrap();
     assert!(bytes.ends_with(b"\x89MCAP0\r\n"), "unfinished MCAP");
-    let names: Vec<String> = std::fs::read_dir(&dir)
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names, vec!["run.mcap".to_string()]);
+    names.sort();
+    // The recording and its Foxglove layout.
+    assert_eq!(names, vec!["run.foxglove-layout.json", "run.mcap"]);
 }
 
 /// The number after "planned" in the text (the first figure of its line).
