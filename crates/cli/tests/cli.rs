@@ -531,13 +531,7 @@ fn ctrl_c_stops_plan_and_reports_the_runs_done() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = common::interrupt_after(child, 1500);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{e}");
     assert!(

@@ -286,13 +286,7 @@ fn ctrl_c_ends_a_recorded_run_with_a_finished_file_and_exit_130() {
         .spawn()
         .unwrap();
     // A 125 s drive: interrupt it well before the end.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = common::interrupt_after(child, 1500);
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["outcome"], "cancelled");
@@ -408,13 +402,7 @@ fn a_run_cancelled_while_planning_says_nothing_was_driven() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = common::interrupt_after(child, 1500);
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     let text = common::text(&o.stdout);
     assert!(

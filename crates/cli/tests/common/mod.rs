@@ -31,3 +31,14 @@ pub fn stderr(o: &Output) -> String {
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
+
+/// Waits `ms` milliseconds, sends `child` SIGINT (Ctrl-C) and returns what it printed.
+pub fn interrupt_after(child: std::process::Child, ms: u64) -> Output {
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success(), "kill -INT failed");
+    child.wait_with_output().expect("the child ends")
+}
